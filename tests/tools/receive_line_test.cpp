@@ -239,6 +239,21 @@ TEST(ReceiveLine, RmcGivesVariationAndSpeedUnlessItsModeSaysNotValid) {
                                            "SPEED,,NONE"}));
 }
 
+TEST(ReceiveLine, AlrCarriesTheUtcOfTheChangeOnceRmcHasGivenIt) {
+  // The alarm is raised at start-up, before any UTC: null. An RMC at 2 s
+  // says 12:00:00.00; the repeats then date the change 2 s before it.
+  const std::vector<testsupport::Sentence> sent =
+      run({{2000, "GPRMC,120000.00,A,5418.0000,N,01009.0000,E,0.0,0.0,141226,7.5,W,A,V"}});
+  std::vector<std::string> times;
+  for (const auto& s : sent) {
+    if (s.address == "HCALR" && s.fields.size() >= 2 && s.fields[1] == "004") times.push_back(s.fields[0]);
+  }
+  ASSERT_GE(times.size(), 3u);
+  EXPECT_EQ(times[0], "");
+  EXPECT_EQ(times[1], "115958.00");
+  EXPECT_EQ(times.back(), "115958.00");
+}
+
 TEST(ReceiveLine, AnAcknowledgedAlarmIsSentAsAcknowledged) {
   // Vector mode without a calibration raises alarm 004; ACK,004 marks it.
   const std::vector<testsupport::Sentence> sent = run({{40000, "IIACK,004"}});

@@ -3,17 +3,9 @@
 #include <algorithm>
 #include <vector>
 
-#include "sfr.h"
+#include "sfr_names.h"
 
 namespace host {
-
-namespace sfr = dspic::sfr;
-namespace bit = dspic::bit;
-using dspic::mask;
-
-namespace {
-bool has(uint16_t v, uint8_t position) { return (v & mask(position)) != 0; }
-}  // namespace
 
 Adc::Adc(RegisterFile& regs, Scheduler& clock, InterruptController& irq)
     : regs_(regs), clock_(clock), irq_(irq) {

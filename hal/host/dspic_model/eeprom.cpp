@@ -1,13 +1,9 @@
 #include "eeprom.h"
 
 #include "clock_config.h"
-#include "sfr.h"
+#include "sfr_names.h"
 
 namespace host {
-
-namespace sfr = dspic::sfr;
-namespace bit = dspic::bit;
-using dspic::mask;
 
 DataEeprom::DataEeprom(RegisterFile& regs, Scheduler& clock, InterruptController& irq)
     : regs_(regs), clock_(clock), irq_(irq) {

@@ -1,16 +1,11 @@
 #include "i2c.h"
 
 #include "clock_config.h"
-#include "sfr.h"
+#include "sfr_names.h"
 
 namespace host {
 
-namespace sfr = dspic::sfr;
-namespace bit = dspic::bit;
-using dspic::mask;
-
 namespace {
-bool has(uint16_t v, uint8_t position) { return (v & mask(position)) != 0; }
 constexpr uint64_t kNever = Scheduler::kNever;
 }  // namespace
 

@@ -1,12 +1,8 @@
 #include "interrupts.h"
 
-#include "sfr.h"
+#include "sfr_names.h"
 
 namespace host {
-
-namespace sfr = dspic::sfr;
-namespace bit = dspic::bit;
-using dspic::mask;
 
 InterruptController::InterruptController(RegisterFile& regs) : regs_(regs) {
   for (uint16_t a : {sfr::IFS0, sfr::IEC0, sfr::IPC0, sfr::IPC1, sfr::IPC2, sfr::IPC3}) {

@@ -2,13 +2,10 @@
 
 #include "bus.h"
 #include "clock_config.h"
-#include "sfr.h"
+#include "sfr_names.h"
 
 namespace host {
 
-using dspic::mask;
-namespace sfr = dspic::sfr;
-namespace bit = dspic::bit;
 
 Mcu& Mcu::instance() {
   static Mcu mcu;

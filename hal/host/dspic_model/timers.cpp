@@ -1,12 +1,8 @@
 #include "timers.h"
 
-#include "sfr.h"
+#include "sfr_names.h"
 
 namespace host {
-
-namespace sfr = dspic::sfr;
-namespace bit = dspic::bit;
-using dspic::mask;
 
 Timers::Timers(RegisterFile& regs, Scheduler& clock, InterruptController& irq)
     : regs_(regs), clock_(clock), irq_(irq) {

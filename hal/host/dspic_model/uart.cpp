@@ -2,18 +2,13 @@
 
 #include <algorithm>
 
-#include "sfr.h"
+#include "sfr_names.h"
 
 namespace host {
-
-namespace sfr = dspic::sfr;
-namespace bit = dspic::bit;
-using dspic::mask;
 
 namespace {
 constexpr uint8_t kTxFifoDepth = 4;
 constexpr uint8_t kRxFifoDepth = 4;
-bool has(uint16_t v, uint8_t position) { return (v & mask(position)) != 0; }
 }  // namespace
 
 Uart::Uart(RegisterFile& regs, Scheduler& clock, InterruptController& irq)
