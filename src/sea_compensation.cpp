@@ -23,6 +23,10 @@ constexpr int32_t kW0SqMin = 413961;              // 40 s
 constexpr int32_t kW0SqMax = 41396121;            // 4 s
 constexpr int32_t kAmplitudeGateQ30 = 81770;      // (0.5 deg)^2: below, keep the default
 constexpr uint8_t kMeanShift = 10;                // two stages of 1024 cycles (20 s each)
+// w0^2 moves at most 1/64 of itself an update (16 cycles): an e-fold in
+// 20 s, no faster than the averages it comes from, so a transient of a few
+// seconds (a slam, a sudden surge) cannot throw it to its limit.
+constexpr uint8_t kW0SlewShift = 6;
 constexpr uint8_t kTurnShift = 4;                 // the turn rate's alpha-beta tracker
 constexpr uint8_t kSubsteps = 2;                  // L's integration steps a cycle
 
@@ -279,7 +283,9 @@ void NarrowBand::update(int32_t x) {
   // w0 from averages that span several periods only.
   if (age_ == kMeanShift && dev_sq2_ > kAmplitudeGateQ30) {
     const int64_t w = div_round64(int64_t{der_sq2_} * kOne, dev_sq2_);
-    set_w0_sq(static_cast<int32_t>(w > (int64_t{1} << 30) ? (int64_t{1} << 30) : w));
+    const int32_t slew = w0_sq_ >> kW0SlewShift;
+    set_w0_sq(clamp32(static_cast<int32_t>(w > (int64_t{1} << 30) ? (int64_t{1} << 30) : w), w0_sq_ - slew,
+                      w0_sq_ + slew));
   }
 }
 

@@ -34,7 +34,9 @@
 //
 // 3. The motion Delta needs, from the tilt itself. Ship roll is a lightly
 //    damped resonance, so narrow-band: per axis, phi'' = -w0^2 (phi - mean),
-//    with w0^2 = <phi'^2> / <(phi - mean)^2> tracked from the signal, and
+//    with w0^2 = <phi'^2> / <(phi - mean)^2> tracked from the signal (and
+//    slewed no faster than an e-fold in 20 s, so a transient cannot throw
+//    it to its limit), and
 //    phi' the derivative of a second-order low-pass L at wd, advanced by
 //    L's phase at w0 and divided by its gain there:
 //       phi'(t) = y' (1 - w0^2 / wd^2) - y 2 zd w0^2 / wd

@@ -199,6 +199,39 @@ TEST(SeaCompensation, NarrowBandFindsTheFrequencyAndTheRateOfARoll) {
   EXPECT_NEAR(q(nb.acceleration(to_q(mean + amp))), -w * w * amp, 0.03 * w * w * amp);
 }
 
+TEST(SeaCompensation, NarrowBandFollowsANewPeriodNoFasterThanItsSlewAndGetsThere) {
+  // Calm, then a 3 s burst at a 2 s period as the motion starts, then a
+  // roll of 10 s that becomes 5 s (w0^2 four times larger). The burst is
+  // all the averages hold when they first pass the amplitude gate, so
+  // their ratio says 2 s for tens of seconds; w0^2 moves at most 1/64 of
+  // itself an update, so it stays well short of its limit (without the
+  // slew it reaches it), and it still reaches each period within 2 %.
+  const double amp = 0.2, w1 = 2 * kPi / 10.0, w2 = 2 * kPi / 5.0, limit = std::pow(2 * kPi / 4, 2);
+  NarrowBand nb;
+  nb.configure(to_q(limit), 0, 20, 0);
+  nb.reset(0);
+  double phase = 0, last = q(nb.w0_sq()), worst_step = 0, highest_before = 0;
+  for (int k = 0; k < 50 * 600; ++k) {
+    const double t = k * 0.02;
+    const double w = t < 300 ? w1 : w2;
+    if (t >= 100) phase += w * 0.02;
+    const double burst = (t >= 100 && t < 103) ? 0.4 * std::sin(2 * kPi * (t - 100) / 2) : 0;
+    nb.update(to_q(amp * std::sin(phase) + burst));
+    const double now = q(nb.w0_sq());
+    worst_step = std::fmax(worst_step, std::fabs(now - last) / last);
+    if (t < 300) highest_before = std::fmax(highest_before, now);
+    if (std::fabs(t - 299.98) < 0.01) {
+      EXPECT_NEAR(std::sqrt(now), w1, 0.02 * w1);
+    }
+    last = now;
+  }
+  std::printf("w0^2 at most %.3f before the new period (the roll's %.3f, the limit %.3f); largest step %.4f\n",
+              highest_before, w1 * w1, limit, worst_step);
+  EXPECT_LT(highest_before, 0.6 * limit);
+  EXPECT_LE(worst_step, 1.0 / 64 + 1e-6);
+  EXPECT_NEAR(std::sqrt(q(nb.w0_sq())), w2, 0.02 * w2);
+}
+
 TEST(SeaCompensation, RecoversTheTiltOfAHarmonicRollAtHeight) {
   // A sensor 8 m above the roll axis, roll 15 deg / 10 s, no pendulum lag
   // (FN 0): the reading is phi + atan of the arm's acceleration; the

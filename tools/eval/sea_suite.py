@@ -75,6 +75,26 @@ def scenarios():
     rows = [(n, w, c, start, True) for n, w, c in out]
     rows.append(("voyage", "the hidden check's voyage: roll 20°/12 s, turns +2/−3°/s, arm 12 m fwd 8 m up",
                  copy.deepcopy(VOYAGE), VOYAGE_SCORED_FROM_S, True))
+    # How the figures hang on the passage from the swing, which the hidden
+    # check does not give: abrupt (speed and roll rate step), and a 3 s
+    # passage whose surge (3 m/s^2) reads as 18 deg of pitch.
+    for name, what, passage in (("voyage_abrupt", "the voyage, stepping from the swing (no passage)", 0.0),
+                                ("voyage_passage_3s", "the voyage, a 3 s passage from the swing (surge 3 m/s²)",
+                                 3.0)):
+        cfg = copy.deepcopy(VOYAGE)
+        cfg["transition_s"] = passage
+        rows.append((name, what, cfg, VOYAGE_SCORED_FROM_S, True))
+    # Where the settled voyage's error comes from: one cause taken away at a
+    # time, scored once the passage has gone (the voyage itself from then is
+    # in the targets' table).
+    settled = f", from t = {VOYAGE_SETTLED_FROM_S:.0f} s"
+    for name, what, over in (("voyage_no_heave", "the voyage without heave", {"heave_amp_m": 0.0}),
+                             ("voyage_no_turns", "the voyage on a steady heading", {"rate_schedule": [[0, 0]]}),
+                             ("voyage_no_heave_no_turns", "the voyage without heave, on a steady heading",
+                              {"heave_amp_m": 0.0, "rate_schedule": [[0, 0]]})):
+        cfg = copy.deepcopy(VOYAGE)
+        cfg.update(over)
+        rows.append((name, what + settled, cfg, VOYAGE_SETTLED_FROM_S, True))
     ideal = copy.deepcopy(VOYAGE)
     ideal.update(pendulum="ideal", gnss=None)
     rows.append(("voyage_ideal", "the same voyage, a pendulum that reads the true tilt", ideal,
