@@ -48,9 +48,11 @@ void HeadingChain::restart(const Settings& settings) {
 }
 
 void HeadingChain::step_vector(const ChainInput& in, bool have_bearing) {
-  const bool tilt_in_range = out_.pitch_cdeg <= kMaxTiltCdeg && out_.pitch_cdeg >= -kMaxTiltCdeg &&
-                             out_.roll_cdeg <= kMaxTiltCdeg && out_.roll_cdeg >= -kMaxTiltCdeg;
-  out_.heading_valid = have_bearing && out_.tilt_valid && tilt_in_range;
+  const auto tilt_in_range = [this] {
+    return out_.pitch_cdeg <= kMaxTiltCdeg && out_.pitch_cdeg >= -kMaxTiltCdeg && out_.roll_cdeg <= kMaxTiltCdeg &&
+           out_.roll_cdeg >= -kMaxTiltCdeg;
+  };
+  out_.heading_valid = have_bearing && out_.tilt_valid && tilt_in_range();
   if (!out_.heading_valid) return;
   // ALIGN turns the calibrated sensor vector, before the tilt is applied:
   // the rotation a level swing leaves (soft iron, skew, mounting) lies
@@ -66,6 +68,10 @@ void HeadingChain::step_vector(const ChainInput& in, bool have_bearing) {
       sea_.step(b, sea::Tilt{sea::rad_from_cdeg(out_.pitch_cdeg), sea::rad_from_cdeg(out_.roll_cdeg)}, speed);
   out_.pitch_cdeg = sea::cdeg_from_rad(sea.tilt.pitch);
   out_.roll_cdeg = sea::cdeg_from_rad(sea.tilt.roll);
+  // The compensation can carry a reading near the limit past it: the same
+  // limit holds for the tilt the heading is computed with.
+  out_.heading_valid = tilt_in_range();
+  if (!out_.heading_valid) return;
   int32_t vertical = vertical_field_;
   if (settings_->sensor.field == 0) {
     // Never calibrated: take the measured magnitude as the horizontal
@@ -77,9 +83,14 @@ void HeadingChain::step_vector(const ChainInput& in, bool have_bearing) {
   int32_t horizontal = 0;
   const int32_t mdeg =
       compensated_heading_mdeg(sea.field, out_.pitch_cdeg, out_.roll_cdeg, vertical, &horizontal);
-  out_.field_permille = settings_->sensor.field == 0
-                            ? 1000
-                            : div_round(horizontal * 1000, settings_->sensor.field);
+  // In 64 bits, held to 1000 times the calibrated field: a sensor word of
+  // garbage can give a field far past 2^31 / 1000.
+  if (settings_->sensor.field == 0) {
+    out_.field_permille = 1000;
+  } else {
+    const int64_t permille = div_round64_signed(int64_t{horizontal} * 1000, settings_->sensor.field);
+    out_.field_permille = static_cast<int32_t>(permille > 1000000 ? 1000000 : (permille < 0 ? 0 : permille));
+  }
   out_.unfiltered_cdeg = wrap_cdeg(div_round(mdeg, 10));
   sea_.update_turn(out_.unfiltered_cdeg, sea);
   tracker_.update(out_.unfiltered_cdeg);

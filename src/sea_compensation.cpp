@@ -28,12 +28,31 @@ constexpr uint8_t kMeanShift = 10;                // two stages of 1024 cycles (
 // seconds (a slam, a sudden surge) cannot throw it to its limit.
 constexpr uint8_t kW0SlewShift = 6;
 constexpr uint8_t kTurnShift = 4;                 // the turn rate's alpha-beta tracker
+// What a ship does at most, so that every product below stays in range for
+// any input (a pot off its scale, a speed or a rate of garbage): tilt
+// 90 deg, angular rate 0.5 rad/s (29 deg/s), angular acceleration 1 rad/s^2,
+// speed 40 m/s, and the arm's acceleration 2 g (beyond, no pendulum reads
+// anything but the acceleration).
+constexpr int32_t kMaxTilt = 26353589;            // pi / 2
+constexpr int32_t kMaxRate = kOne / 2;
+constexpr int32_t kMaxAngularAcceleration = kOne;
+constexpr int32_t kMaxSpeed = 40 * kOne;
+constexpr int32_t kMaxArmAcceleration = 2 * kG;
 constexpr uint8_t kSubsteps = 2;                  // L's integration steps a cycle
 
 // Out of line: a hundred products inline would cost the flash more than the calls cost time.
 COMPASS_NOINLINE int32_t mul(int32_t a, int32_t b) { return static_cast<int32_t>(round_shift64(int64_t{a} * b, kQ)); }
-int32_t mul3(int32_t a, int32_t b, int32_t c) { return mul(mul(a, b), c); }
 int32_t clamp_q(int32_t v, int32_t limit) { return clamp32(v, -limit, limit); }
+// a - b + c - d held to +-limit, in 32 bits: each term is under 2^31 - 1
+// in size, and an overflowing partial sum is already past any limit.
+int32_t sum_held(int32_t a, int32_t b, int32_t c, int32_t d, int32_t limit) {
+  int32_t ab, cd, all;
+  if (__builtin_sub_overflow(a, b, &ab)) return ab < 0 ? limit : -limit;
+  if (__builtin_sub_overflow(c, d, &cd)) return cd < 0 ? limit : -limit;
+  if (__builtin_add_overflow(ab, cd, &all)) return all < 0 ? limit : -limit;
+  return clamp_q(all, limit);
+}
+int32_t mul3(int32_t a, int32_t b, int32_t c) { return mul(mul(a, b), c); }
 
 // atan(x) for |x| <= 0.6, x in Q24: x - x^3/3 + x^5/5 - x^7/7, whose next
 // term is under 4e-3 of x^... below 1e-4 rad at 0.5.
@@ -125,15 +144,18 @@ inline BodyRates body_rates(const Motion& m, const Trig& t) {
   return w;
 }
 
-// w' x r + w x (w x r): the arm's acceleration in the body frame.
+// w' x r + w x (w x r): the arm's acceleration in the body frame. With the
+// motion held to a ship's (kMaxRate, kMaxAngularAcceleration) and the arm
+// to 50 m, |w| < 1, |w'| < 2 and each product below stays under 100 m/s^2
+// (Q24 holds 128); their sums are held to 2 g.
 inline Vec3 arm_acceleration(const Motion& m, const Trig& t, const Arm& r) {
   const BodyRates w = body_rates(m, t);
   const int32_t wx = mul(w.q, r.z) - mul(w.r, r.y);
   const int32_t wy = mul(w.r, r.x) - mul(w.p, r.z);
   const int32_t wz = mul(w.p, r.y) - mul(w.q, r.x);
-  return Vec3{mul(w.dq, r.z) - mul(w.dr, r.y) + mul(w.q, wz) - mul(w.r, wy),
-              mul(w.dr, r.x) - mul(w.dp, r.z) + mul(w.r, wx) - mul(w.p, wz),
-              mul(w.dp, r.y) - mul(w.dq, r.x) + mul(w.p, wy) - mul(w.q, wx)};
+  return Vec3{sum_held(mul(w.dq, r.z), mul(w.dr, r.y), mul(w.q, wz), mul(w.r, wy), kMaxArmAcceleration),
+              sum_held(mul(w.dr, r.x), mul(w.dp, r.z), mul(w.r, wx), mul(w.p, wz), kMaxArmAcceleration),
+              sum_held(mul(w.dp, r.y), mul(w.dq, r.x), mul(w.p, wy), mul(w.q, wx), kMaxArmAcceleration)};
 }
 
 }  // namespace
@@ -159,11 +181,14 @@ Correction acceleration_tilt(const Motion& m, const Trig& t, const Arm& r) {
     return Correction{0, w >= 0 ? -kMaxCorrection : kMaxCorrection, lateral};
   }
   const int32_t inverse = reciprocal(base);
-  const int32_t d = base + mul(mul(w_turn, w_turn) / 2, inverse);
+  // w^2 / (2 (A - u)) as (w / (A - u))^2 (A - u) / 2, the ratio held to 1
+  // (45 deg, past any pendulum): w^2 itself would leave Q24 above 11 m/s^2.
+  const int32_t ratio = clamp_q(mul(w_turn, inverse), kOne);
+  const int32_t d = base + mul(mul(ratio, ratio) / 2, base);
   const int32_t gs = mul(kG, t.st) + ax;
   Correction out;
   out.roll = clamp_q(atan_small(mul(-w, inverse)), kMaxCorrection);
-  out.roll_turn = clamp_q(atan_small(mul(-w_turn, inverse)), kMaxCorrection);
+  out.roll_turn = clamp_q(atan_small(-ratio), kMaxCorrection);
   // The pitch's denominator g (sin^2 + cos^2) + ... stays near g: from its
   // own reciprocal.
   const int32_t pitch_den = mul(gs, t.st) + mul(d, t.ct);
@@ -335,6 +360,8 @@ void SeaCompensation::reset() {
 }
 
 SeaCompensation::Output SeaCompensation::step(Vec2 field, Tilt pendulum, int32_t speed) {
+  pendulum = Tilt{clamp_q(pendulum.pitch, kMaxTilt), clamp_q(pendulum.roll, kMaxTilt)};
+  speed = clamp32(speed, 0, kMaxSpeed);
   if (!seeded_) {
     seeded_ = true;
     previous_field_ = field;
@@ -357,18 +384,21 @@ SeaCompensation::Output SeaCompensation::step(Vec2 field, Tilt pendulum, int32_t
   const bool turn = speed > 0 && turn_.seeded();
   const Motion m{guess.pitch,
                  guess.roll,
-                 pitch_.rate(),
-                 roll_.rate(),
-                 pitch_.acceleration(guess.pitch),
-                 roll_.acceleration(guess.roll),
-                 turn_.seeded() ? turn_rate_ : 0,
+                 clamp_q(pitch_.rate(), kMaxRate),
+                 clamp_q(roll_.rate(), kMaxRate),
+                 clamp_q(pitch_.acceleration(guess.pitch), kMaxAngularAcceleration),
+                 clamp_q(roll_.acceleration(guess.roll), kMaxAngularAcceleration),
+                 turn_.seeded() ? clamp_q(turn_rate_, kMaxRate) : 0,
                  turn ? speed : 0};
   const Correction c = acceleration_tilt(m, t, arm_);
   out.tilt.pitch = guess.pitch + mul(pitch_.newton_gain(), pendulum.pitch - c.pitch - guess.pitch);
   out.tilt.roll = guess.roll + mul(roll_.newton_gain(), pendulum.roll - c.roll_turn - guess.roll);
   out.tilt_no_turn.pitch = out.tilt.pitch;
   out.tilt_no_turn.roll = guess.roll + mul(roll_.newton_gain(), pendulum.roll - c.roll - guess.roll);
-  correction_ = Tilt{pendulum.pitch - out.tilt.pitch, pendulum.roll - out.tilt.roll};
+  // No more than the accelerations can add (Correction's bound), so that a
+  // Newton step of garbage cannot carry over.
+  correction_ = Tilt{clamp_q(pendulum.pitch - out.tilt.pitch, kMaxCorrection),
+                     clamp_q(pendulum.roll - out.tilt.roll, kMaxCorrection)};
   pitch_.update(out.tilt.pitch);
   roll_.update(out.tilt.roll);
   return out;

@@ -232,6 +232,35 @@ TEST(SeaCompensation, NarrowBandFollowsANewPeriodNoFasterThanItsSlewAndGetsThere
   EXPECT_NEAR(std::sqrt(q(nb.w0_sq())), w2, 0.02 * w2);
 }
 
+TEST(SeaCompensation, ReadingsNoShipGivesStayInRange) {
+  // Found by fuzz_chain: a pendulum swinging +-85 deg in 2 s on a 50 m arm
+  // asks for rates and accelerations no ship has; their products left Q24
+  // and the int32 sums overflowed (UBSan, no recovery, ends the test).
+  // Held to a ship's motion, the output stays within what one Newton step
+  // can move it: the carried correction (20 deg at most) plus the gain
+  // (at most 1 / (1 - 0.7)) times the step (40 deg at most), 153 deg.
+  Settings s = make_default_settings();
+  s.mode = HeadingMode::kVector;
+  s.arm_dm[0] = 500;
+  s.arm_dm[1] = 500;
+  s.arm_dm[2] = -500;
+  s.pend_fn_chz = 20;
+  s.pend_zeta_pct = 200;
+  SeaCompensation sea;
+  sea.configure(s);
+  double worst = 0;
+  for (int k = 0; k < 50 * 120; ++k) {
+    const double a = ((k / 50) % 2 ? 1.48 : -1.48) * (k % 7 == 0 ? -1 : 1);
+    const Tilt p{to_q(a), to_q(-a)};
+    const SeaCompensation::Output out = sea.step(Vec2{1 << 20, -(1 << 20)}, p, to_q(40.0));
+    sea.update_turn((k * 997) % 36000, out);
+    worst = std::fmax(worst, std::fmax(std::fabs(q(out.tilt.pitch) - a), std::fabs(q(out.tilt.roll) + a)));
+  }
+  const double bound = (20 + 40 / 0.3) * kPi / 180;
+  std::printf("garbage in: the output at most %.2f rad from the reading (bound %.2f)\n", worst, bound);
+  EXPECT_LE(worst, bound + 1e-6);
+}
+
 TEST(SeaCompensation, RecoversTheTiltOfAHarmonicRollAtHeight) {
   // A sensor 8 m above the roll axis, roll 15 deg / 10 s, no pendulum lag
   // (FN 0): the reading is phi + atan of the arm's acceleration; the

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (commands, the calibration session, the stream
-# parser) with clang (ASan + UBSan) and runs each for
+# Builds the libFuzzer targets (commands, the calibration session, the
+# heading chain with the sea compensation, the stream parser) with clang (ASan + UBSan) and runs each for
 # SECONDS (default 20) from the seed corpus in tests/fuzz/corpus/. A crash
 # fails the run and leaves the input as crash-* in the work directory.
 #   tests/fuzz/run_fuzz.sh [SECONDS]
@@ -15,8 +15,9 @@ flags=(-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recov
 core=("$src"/src/*.cpp)
 clang++ "${flags[@]}" "$src/tests/fuzz/fuzz_commands.cpp" "${core[@]}" -o "$out/fuzz_commands"
 clang++ "${flags[@]}" "$src/tests/fuzz/fuzz_calibration.cpp" "${core[@]}" -o "$out/fuzz_calibration"
+clang++ "${flags[@]}" "$src/tests/fuzz/fuzz_chain.cpp" "${core[@]}" -o "$out/fuzz_chain"
 clang++ "${flags[@]}" "$src/tests/fuzz/fuzz_stream.cpp" "$src/hal/host/stream.cpp" -o "$out/fuzz_stream"
-for target in commands calibration stream; do
+for target in commands calibration chain stream; do
   work="$out/corpus-$target"
   mkdir -p "$work"
   cp -n "$src/tests/fuzz/corpus/$target/"* "$work/" 2>/dev/null || true
