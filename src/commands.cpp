@@ -93,11 +93,7 @@ void get_value(const SettingRow& row, uint8_t which, const CommandContext& c,
     case ValueKind::kVariation: {
       const Variation::Value v = c.variation.at(c.now_ms, uint32_t{s.rmc_lapse_s} * 1000u,
                                                 s.manual_variation_set, s.manual_variation_tenths);
-      if (v.valid) {
-        r.fixed_field(v.tenths, 1);
-      } else {
-        r.null_field();
-      }
+      r.fixed_or_null_field(v.valid, v.tenths, 1);
       r.text_field(variation_source(v.source));
       return;
     }
@@ -106,11 +102,7 @@ void get_value(const SettingRow& row, uint8_t which, const CommandContext& c,
       return;
     case ValueKind::kSpeed: {
       const ShipSpeed::Value v = c.speed.at(c.now_ms, uint32_t{s.speed_lapse_s} * 1000u);
-      if (v.valid) {
-        r.fixed_field(ShipSpeed::cm_s_to_tenths_knot(v.cm_s), 1);
-      } else {
-        r.null_field();
-      }
+      r.fixed_or_null_field(v.valid, ShipSpeed::cm_s_to_tenths_knot(v.cm_s), 1);
       r.text_field(speed_source(v.source));
       return;
     }
@@ -425,11 +417,7 @@ void calibration_reply(nmea::SentenceBuilder& r, CalibrationVerdict verdict, uin
   r.text_field("CAL");
   r.text_field(verdict_name(verdict));
   r.fixed_field(sectors, 0);
-  if (residual_known) {
-    r.fixed_field(residual_permille, 0);
-  } else {
-    r.null_field();
-  }
+  r.fixed_or_null_field(residual_known, residual_permille, 0);
   r.finish();
 }
 

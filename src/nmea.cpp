@@ -46,6 +46,14 @@ void SentenceBuilder::start(const char* talker, const char* formatter) {
 
 void SentenceBuilder::null_field() { put(','); }
 
+void SentenceBuilder::fixed_or_null_field(bool known, int32_t value, uint8_t decimals) {
+  if (known) {
+    fixed_field(value, decimals);
+  } else {
+    null_field();
+  }
+}
+
 void SentenceBuilder::char_field(char c) {
   put(',');
   put(c);

@@ -17,13 +17,7 @@ void east_west_fields(nmea::SentenceBuilder& b, const Tenths& t) {
   b.char_field(v < 0 ? 'W' : 'E');
 }
 
-void heading_field(nmea::SentenceBuilder& b, const Tenths& t) {
-  if (t.valid) {
-    b.fixed_field(t.value, 1);
-  } else {
-    b.null_field();
-  }
-}
+void heading_field(nmea::SentenceBuilder& b, const Tenths& t) { b.fixed_or_null_field(t.valid, t.value, 1); }
 
 }  // namespace
 
@@ -58,11 +52,7 @@ bool build_ths(nmea::SentenceBuilder& b, const Tenths& true_heading, char mode) 
 
 bool build_rot(nmea::SentenceBuilder& b, bool valid, int32_t tenths_per_minute) {
   b.start(kTalker, "ROT");
-  if (valid) {
-    b.fixed_field(tenths_per_minute, 1);
-  } else {
-    b.null_field();
-  }
+  b.fixed_or_null_field(valid, tenths_per_minute, 1);
   b.char_field(valid ? 'A' : 'V');
   return b.finish();
 }
@@ -88,19 +78,11 @@ bool build_alr(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs, uint16
 bool build_xdr(nmea::SentenceBuilder& b, bool valid, int32_t pitch_tenths, int32_t roll_tenths) {
   b.start(kTalker, "XDR");
   b.char_field('A');
-  if (valid) {
-    b.fixed_field(pitch_tenths, 1);
-  } else {
-    b.null_field();
-  }
+  b.fixed_or_null_field(valid, pitch_tenths, 1);
   b.char_field('D');
   b.text_field("PTCH");
   b.char_field('A');
-  if (valid) {
-    b.fixed_field(roll_tenths, 1);
-  } else {
-    b.null_field();
-  }
+  b.fixed_or_null_field(valid, roll_tenths, 1);
   b.char_field('D');
   b.text_field("ROLL");
   return b.finish();

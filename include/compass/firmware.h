@@ -329,11 +329,7 @@ class Firmware {
     r.text_field("DEV");
     r.text_field(deviation_status_name(d.status));
     for (uint8_t j = 0; j < 6; ++j) {
-      if (d.status == DeviationStatus::kOk) {
-        r.fixed_field(j < 5 ? d.coefficient_cdeg[j] : d.rms_cdeg, 2);
-      } else {
-        r.null_field();
-      }
+      r.fixed_or_null_field(d.status == DeviationStatus::kOk, j < 5 ? d.coefficient_cdeg[j] : d.rms_cdeg, 2);
     }
     r.finish();
   }

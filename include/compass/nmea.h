@@ -22,6 +22,8 @@ class SentenceBuilder {
   // ",<value with `decimals` digits after the point>", e.g. 2221 with 1
   // decimal writes "222.1" and -5 writes "-0.5".
   void fixed_field(int32_t value, uint8_t decimals);
+  // fixed_field when the value is known, else a null field: no stale data.
+  void fixed_or_null_field(bool known, int32_t value, uint8_t decimals);
   void char_field(char c);
   // ",<value with at least `digits` digits, zero padded>", e.g. "001".
   void digits_field(uint32_t value, uint8_t digits);
