@@ -96,6 +96,12 @@ add_test(NAME Installation.CheckFindsTheArmHeight
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_installation_test.py $<TARGET_FILE:compass-replay>)
 set_tests_properties(Installation.CheckFindsTheArmHeight PROPERTIES TIMEOUT 300)
 
+# The pendulum's release test (README "Measuring the pendulum"): FN and
+# ZETA fitted from releases integrated in the test, and from the unit's own
+# XDR on the generator's release, and the unit takes the SET lines printed.
+add_test(NAME Installation.PendulumDecay
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/pendulum_decay_test.py $<TARGET_FILE:compass-replay>)
+
 # The evaluation (README "Evaluation"), on this build's compass-replay:
 # every figure in MSC.116(73)'s categories printed, the bench and the sea
 # suites; fails on what must hold (MSC.116's static and follow-up limits

@@ -83,6 +83,24 @@ TEST(ReplayCli, MalformedStreamsStopWithTheirLocation) {
   }
 }
 
+// --baud is the firmware's BAUD and the receive line's speed: at 38400 a
+// command arrives and XDR every cycle fits the line; at 4800 it does not.
+TEST(ReplayCli, BaudSetsTheLineSpeed) {
+  const std::string rx = write_temp("baud.rx.csv",
+                                    "t_ms,line\n0,$PKMZC,UNLOCK*73\n0,$PKMZC,SET,SENT,XDR,20*4D\n"
+                                    "0,$PKMZC,GET,BAUD*0B\n");
+  const CliRun fast = run("--mode vector --baud 38400 --rx " + rx + " " + kData + "/level_long.csv");
+  ASSERT_EQ(fast.status, 0) << fast.err;
+  EXPECT_NE(fast.out.find("$PKMZR,OK,SENT*56"), std::string::npos);
+  EXPECT_NE(fast.out.find("$PKMZR,BAUD,38400*73"), std::string::npos);
+  EXPECT_NE(fast.out.find("$HCXDR,"), std::string::npos);
+  const CliRun slow = run("--mode vector --rx " + rx + " " + kData + "/level_long.csv");
+  ASSERT_EQ(slow.status, 0) << slow.err;
+  EXPECT_NE(slow.out.find("$PKMZR,ERR,SENT,BANDWIDTH*74"), std::string::npos);
+  EXPECT_NE(slow.out.find("$PKMZR,BAUD,4800*40"), std::string::npos);
+  EXPECT_EQ(run("--baud 9600 " + kData + "/level_long.csv").status, 2);
+}
+
 TEST(ReplayCli, BadCommandLinesExitWithStatus2) {
   EXPECT_EQ(run("").status, 2);
   EXPECT_EQ(run("--mode sideways " + kData + "/north_dither.csv").status, 2);

@@ -164,6 +164,20 @@ class PendulumDynamics(unittest.TestCase):
             self.assertAlmostEqual(decay, math.exp(-zeta * 2 * math.pi * fn * math.pi / wd), delta=0.003)
             self.assertAlmostEqual(e[0][1], -5.0, delta=1e-3)  # starts from level (one 1 ms row in)
 
+    def test_a_release_from_rest_follows_the_free_decay(self):
+        # Held 10 deg to starboard on a level, still ship, let go at 1 s:
+        # x(t) = D exp(-s t) (cos wd t + (s / wd) sin wd t), s = zeta wn.
+        for fn, zeta in ((1.2, 0.5), (1.5, 0.2)):
+            sc = scenario(duration_s=4.0, row_ms=5, pendulum="dynamic", pendulum_fn_hz=fn,
+                          pendulum_zeta=zeta, pendulum_release=[1.0, 0.0, 10.0])
+            wn = 2 * math.pi * fn
+            s, wd = zeta * wn, wn * math.sqrt(1 - zeta * zeta)
+            for t, _, p, r in sc.pendulum_readings():
+                tau = max(0.0, t - 1.0)
+                free = 10.0 * math.exp(-s * tau) * (math.cos(wd * tau) + s / wd * math.sin(wd * tau))
+                self.assertAlmostEqual(r, free, delta=2e-4, msg=f"fn {fn} zeta {zeta} t {t}")
+                self.assertAlmostEqual(p, 0.0, delta=1e-9)
+
     def test_lag_at_roll_frequency_is_the_second_order_phase(self):
         fn, zeta, period = 1.2, 0.5, 12.0
         sc = scenario(roll=[[20.0, period, 0.0]], pendulum="dynamic", pendulum_fn_hz=fn,

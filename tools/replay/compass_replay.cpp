@@ -3,7 +3,11 @@
 //
 //   compass-replay [--mode paper|raw|vector] [--dip DEG] [--trace FILE]
 //                  [--calibrate-first-ms N [--calibration fit|paper]]
-//                  [--sensor-cal O1,O2,G11,G21,G22] [--rx FILE] STREAM.csv
+//                  [--sensor-cal O1,O2,G11,G21,G22] [--baud 4800|38400]
+//                  [--rx FILE] STREAM.csv
+//
+// --baud starts the firmware at that line speed (its BAUD setting), for both
+// what it sends and what --rx puts on its receive line; 4800 by default.
 //
 // --rx feeds the UART's receive line from a script of rows t_ms,line
 // (hal/host/rx_script.h): commands and other talkers' sentences reach the
@@ -28,7 +32,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: compass-replay [--mode paper|raw|vector] [--dip DEG] [--trace FILE]\n"
     "                      [--calibrate-first-ms N [--calibration fit|paper]]\n"
-    "                      [--sensor-cal O1,O2,G11,G21,G22] [--rx FILE] STREAM.csv\n";
+    "                      [--sensor-cal O1,O2,G11,G21,G22] [--baud 4800|38400]\n"
+    "                      [--rx FILE] STREAM.csv\n";
 
 bool parse_number(const std::string& s, double lo, double hi, double& out) {
   char* end = nullptr;
@@ -125,6 +130,11 @@ int main(int argc, char** argv) {
           static_cast<int16_t>(v[0]), static_cast<int16_t>(v[1]), static_cast<int32_t>(v[2]),
           static_cast<int32_t>(v[3]), static_cast<int32_t>(v[4]),
           static_cast<uint16_t>(compass::kCalibratedField)};
+    } else if (arg == "--baud" && has_value) {
+      const std::string b = argv[++i];
+      if (b != "4800" && b != "38400") return usage_error("--baud is 4800 or 38400");
+      settings.baud = static_cast<uint32_t>(std::stoul(b));
+      options.baud = settings.baud;
     } else if (arg == "--trace" && has_value) {
       trace_path = argv[++i];
     } else if (arg == "--rx" && has_value) {

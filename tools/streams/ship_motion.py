@@ -30,7 +30,8 @@ Physics (double precision, stdlib only, independent of the firmware):
 - The pendulum hangs along g - a in the body frame. "ideal" reads the true
   pitch and roll; "specific_force" reads the direction of g - a at once;
   "dynamic" follows that direction through a second-order response per
-  axis (natural frequency, damping), integrated by RK4. The pot reads
+  axis (natural frequency, damping), integrated by RK4; pendulum_release
+  holds it deflected, at rest, and lets it go. The pot reads
   level + gain x angle + noise, rounded, clamped to 0..1023.
 - Field: strength field_counts horizontal, dip; magnetic north lies at
   true bearing variation_deg, so the body field is
@@ -92,6 +93,9 @@ DEFAULTS = {
     # Pendulum: "ideal", "specific_force" or "dynamic".
     "pendulum": "ideal",
     "pendulum_fn_hz": 1.5, "pendulum_zeta": 0.4,
+    # A technician's release test (dynamic pendulum): held at [pitch_deg,
+    # roll_deg] from where it would hang, at rest, until t_s, then let go.
+    "pendulum_release": None,
     "pot_level": 492.0, "pot_counts_per_deg": 11.0, "pot_noise": 0.0,
     # I2C outages: [[t0_s, t1_s], ...] after the swing.
     "outages": [],
@@ -360,6 +364,9 @@ class Scenario:
         z = c["pendulum_zeta"]
         state = None
         prev_target = None
+        release = c["pendulum_release"]
+        if release is not None and kind != "dynamic":
+            raise SystemExit("ship_motion: pendulum_release needs the dynamic pendulum")
 
         def deriv(s, u):
             # s = (pitch, pitch', roll, roll'); u = (pitch target, roll target)
@@ -376,7 +383,10 @@ class Scenario:
             if kind == "specific_force":
                 yield t, m, math.degrees(target[0]), math.degrees(target[1])
                 continue
-            if state is None:
+            if release is not None and t <= release[0]:
+                # Held: deflected from the target, at rest; released from here.
+                state = (target[0] + math.radians(release[1]), 0.0, target[1] + math.radians(release[2]), 0.0)
+            elif state is None:
                 state = (target[0], 0.0, target[1], 0.0)
             else:
                 # RK4 over the row, the target linear between rows; a grid's
