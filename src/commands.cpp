@@ -66,7 +66,8 @@ const char* settings_field(SettingsError e) {
     case SettingsError::kDeviation: return "DEV";
     case SettingsError::kVariation: return "VAR";
     case SettingsError::kRmcLapse: return "RMCLAPSE";
-    case SettingsError::kSentencePeriod: case SettingsError::kBandwidth: return "SENT";
+    case SettingsError::kSentencePeriod: case SettingsError::kBandwidth: case SettingsError::kSlots:
+      return "SENT";
     case SettingsError::kBaud: return "BAUD";
     case SettingsError::kArm: return "ARM";
     case SettingsError::kPendulum: return "PEND";
@@ -315,7 +316,8 @@ CommandAction handle_set(const Sentence& in, CommandContext& c, nmea::SentenceBu
   if (ok) {
     const SettingsError e = validate(c.settings);
     if (e != SettingsError::kNone) {
-      error_reply(r, settings_field(e), e == SettingsError::kBandwidth ? "BANDWIDTH" : "RANGE");
+      error_reply(r, settings_field(e),
+                  e == SettingsError::kBandwidth ? "BANDWIDTH" : (e == SettingsError::kSlots ? "SLOTS" : "RANGE"));
       ok = false;
     }
   }

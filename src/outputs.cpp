@@ -101,11 +101,13 @@ void Outputs::begin_cycle(const ChainOutput& out, const Settings& s,
     if (countdown_[k] == 0) countdown_[k] = static_cast<uint16_t>(period / s.control_period_ms);
     --countdown_[k];
   }
-  // Slots: HDG goes out in its cycle alone; one other sentence (an alarm
-  // first) in the cycle after, so that it is on the line while the next
-  // HDG is still 80 ms away. At 4800 baud a line carries 48 bytes in HDG's
-  // 100 ms: HDG and one more fit, and a new heading waits for none.
-  slot_open_ = s.hdg_period_ms == 0 || cycles_since_hdg_ == 1;
+  // Slots: one sentence besides HDG (an alarm first) a slot. At 4800 baud
+  // a line carries 48 bytes in HDG's 100 ms: HDG and one more fit, so HDG
+  // goes out in its cycle alone and the slot is the second cycle after it,
+  // 40 ms on, while the next HDG is still 60 ms away. At 38400 a cycle
+  // carries 77 bytes, HDG and the longest other together: every cycle is a
+  // slot. validate() holds the sentences due to the slots there are.
+  slot_open_ = s.baud >= 38400 || s.hdg_period_ms == 0 || cycles_since_hdg_ == 1;
   cycles_since_hdg_ = hdg_due_ ? 0 : static_cast<uint16_t>(cycles_since_hdg_ < 0xFFFF ? cycles_since_hdg_ + 1 : 0xFFFF);
   cursor_ = 0;
   alarm_checked_ = false;
@@ -131,10 +133,15 @@ bool Outputs::next(nmea::SentenceBuilder& b) {
     return build_alr(b, utc_known, utc_cs, alarm_number(a), active, alarms_->acknowledged(a),
                      alarm_text(a));
   }
-  for (uint8_t k = kHdm; k < kKinds; ++k) {
-    const uint8_t bit = static_cast<uint8_t>(1u << k);
-    if ((pending_ & bit) == 0) continue;
-    pending_ = static_cast<uint8_t>(pending_ & ~bit);
+  // Of those waiting, the one due again soonest (earliest deadline first:
+  // with no more due than slots come, none is still waiting when due
+  // again, which would merge it with its next); a tie in the kinds' order.
+  uint8_t k = kKinds;
+  for (uint8_t j = kHdm; j < kKinds; ++j) {
+    if ((pending_ & (1u << j)) != 0 && (k == kKinds || countdown_[j] < countdown_[k])) k = j;
+  }
+  if (k != kKinds) {
+    pending_ = static_cast<uint8_t>(pending_ & ~(1u << k));
     switch (k) {
       case kHdm:
         return build_hdm(b, magnetic_);

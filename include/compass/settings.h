@@ -156,6 +156,7 @@ enum class SettingsError : uint8_t {
   kAlign,
   kRotDamping,
   kSpeedLapse,
+  kSlots,  // the sentences besides HDG are due more often than their cycles come (Outputs)
 };
 
 // Bytes a second the sentence set needs at its longest, alarms included.

@@ -116,6 +116,17 @@ TEST(Commands, BadInputIsRefusedAndChangesNothing) {
   }
 }
 
+// A sentence due more often than its slots come is refused by its reason,
+// and changes nothing: at 4800 baud one slot follows each HDG.
+TEST(Commands, MoreSentencesThanSlotsAreRefusedAsSlots) {
+  Settings s = kDefaultSettings;
+  Variation v;
+  EXPECT_EQ(fields(run(with_checksum("PKMZC,SET,SENT,HDG,200"), s, v).reply), (Fields{"OK", "SENT"}));
+  const Settings before = s;
+  EXPECT_EQ(fields(run(with_checksum("PKMZC,SET,SENT,HDT,200"), s, v).reply), (Fields{"ERR", "SENT", "SLOTS"}));
+  EXPECT_TRUE(same(s, before));
+}
+
 TEST(Commands, OthersTrafficIsIgnoredSilently) {
   Settings s = kDefaultSettings;
   Variation v;

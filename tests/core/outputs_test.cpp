@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "compass/corrections.h"
 #include "compass/outputs.h"
@@ -106,6 +109,97 @@ TEST(Bandwidth, ASentenceSetThe4800BaudLineCannotCarryIsRefused) {
   EXPECT_EQ(validate(s), SettingsError::kBandwidth);  // ~1100 bytes/s > 384
   s.baud = 38400;
   EXPECT_EQ(validate(s), SettingsError::kNone);  // IEC 61162-2 carries it
+}
+
+// How many of each sentence `cycles` control cycles send, no alarm due.
+std::map<std::string, int> sent_in(const Settings& s, int cycles, std::vector<std::string>* order = nullptr) {
+  Outputs o;
+  o.configure(s);
+  AlarmSet alarms;
+  ChainOutput out{};
+  out.heading_valid = out.tilt_valid = true;
+  std::map<std::string, int> n;
+  for (int i = 0; i < cycles; ++i) {
+    o.begin_cycle(out, s, Variation::Value{false, false, 0, Variation::Source::kNone}, alarms, Utc{},
+                  static_cast<uint32_t>(s.control_period_ms) * i);
+    nmea::SentenceBuilder b;
+    std::string cycle;
+    while (o.next(b)) {
+      const std::string address = one(b).address;
+      ++n[address];
+      cycle += address.substr(2) + " ";
+    }
+    if (order != nullptr) order->push_back(cycle);
+  }
+  return n;
+}
+
+TEST(Slots, WhatValidateAcceptsGoesOutAtItsPeriod) {
+  // Every sentence as often as it is set, for sets at the edge of the
+  // slots: at 4800 one slot a HDG, at 38400 one a cycle.
+  struct Case {
+    uint32_t baud;
+    uint16_t hdg, hdm, hdt, ths, rot, xdr;
+  };
+  const Case cases[] = {
+      {4800, 100, 0, 1000, 1000, 2000, 0},      // the default set: 2.5 of 10 slots a second
+      {4800, 200, 0, 1000, 1000, 0, 1000},      // README's 4800 set with XDR: 3 of 5
+      {4800, 200, 0, 0, 0, 0, 200},             // XDR at HDG's pace: 5 of 5
+      {38400, 100, 0, 0, 0, 0, 20},             // the pendulum's release test: XDR every cycle
+      {38400, 100, 100, 100, 100, 100, 0},      // 40 of 50
+      {38400, 40, 0, 1000, 1000, 2000, 40},     // 27.5 of 50
+  };
+  for (const Case& c : cases) {
+    Settings s = kDefaultSettings;
+    s.baud = c.baud;
+    s.hdg_period_ms = c.hdg;
+    s.hdm_period_ms = c.hdm;
+    s.hdt_period_ms = c.hdt;
+    s.ths_period_ms = c.ths;
+    s.rot_period_ms = c.rot;
+    s.xdr_period_ms = c.xdr;
+    ASSERT_EQ(validate(s), SettingsError::kNone) << c.baud << " " << c.hdg << " " << c.xdr;
+    const int cycles = 1000;  // 20 s
+    auto n = sent_in(s, cycles);
+    const auto expect = [&](uint16_t period) { return period == 0 ? 0 : cycles * 20 / period; };
+    EXPECT_EQ(n["HCHDG"], expect(c.hdg));
+    EXPECT_EQ(n["HCHDM"], expect(c.hdm)) << c.baud << " " << c.hdg;
+    EXPECT_EQ(n["HCHDT"], expect(c.hdt)) << c.baud << " " << c.hdg;
+    EXPECT_EQ(n["HCTHS"], expect(c.ths)) << c.baud << " " << c.hdg;
+    EXPECT_EQ(n["HCROT"], expect(c.rot)) << c.baud << " " << c.hdg;
+    EXPECT_EQ(n["HCXDR"], expect(c.xdr)) << c.baud << " " << c.hdg;
+  }
+}
+
+TEST(Slots, At4800TheSlotIs40msAfterHdgAndAt38400EveryCycle) {
+  Settings s = kDefaultSettings;
+  s.hdt_period_ms = s.ths_period_ms = s.rot_period_ms = 0;
+  s.xdr_period_ms = 100;
+  std::vector<std::string> order;
+  sent_in(s, 10, &order);
+  EXPECT_EQ(order, (std::vector<std::string>{"HDG ", "", "XDR ", "", "", "HDG ", "", "XDR ", "", ""}));
+  s.baud = 38400;
+  s.hdg_period_ms = 100;
+  s.xdr_period_ms = 20;
+  order.clear();
+  sent_in(s, 6, &order);
+  EXPECT_EQ(order, (std::vector<std::string>{"HDG XDR ", "XDR ", "XDR ", "XDR ", "XDR ", "HDG XDR "}));
+}
+
+TEST(Slots, MoreDueThanTheSlotsIsRefused) {
+  Settings s = kDefaultSettings;
+  s.hdg_period_ms = 200;  // 5 slots a second at 4800
+  s.hdt_period_ms = 200;  // 5 + THS 1 + ROT 0.5 due: one would wait and merge with its next
+  EXPECT_LE(sentence_bytes_per_second(s) * 10, 4800u * 8 / 10);  // the line itself carries them
+  EXPECT_EQ(validate(s), SettingsError::kSlots);
+  s.ths_period_ms = s.rot_period_ms = 0;
+  EXPECT_EQ(validate(s), SettingsError::kNone);
+  Settings f = kDefaultSettings;
+  f.baud = 38400;
+  f.xdr_period_ms = 20;  // 50 a second, and HDT, THS and ROT besides
+  EXPECT_EQ(validate(f), SettingsError::kSlots);
+  f.hdt_period_ms = f.ths_period_ms = f.rot_period_ms = 0;
+  EXPECT_EQ(validate(f), SettingsError::kNone);
 }
 
 }  // namespace

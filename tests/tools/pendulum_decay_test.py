@@ -154,10 +154,11 @@ class Refusals(unittest.TestCase):
 class ThroughTheFirmware(unittest.TestCase):
     """The generator's release, read back from the unit's own XDR."""
 
-    # At 38400 baud: HDG every 40 ms and XDR in the cycle between, so XDR
-    # every 40 ms; the other sentences off (README, "Measuring the pendulum").
-    SETUP = ["PKMZC,UNLOCK", "PKMZC,SET,SENT,HDG,40", "PKMZC,SET,SENT,HDT,0", "PKMZC,SET,SENT,THS,0",
-             "PKMZC,SET,SENT,ROT,0", "PKMZC,SET,SENT,XDR,40"]
+    # At 38400 baud every cycle is a slot: XDR every 20 ms, the other
+    # sentences but HDG off so that it never waits (README, "Measuring the
+    # pendulum").
+    SETUP = ["PKMZC,UNLOCK", "PKMZC,SET,SENT,HDT,0", "PKMZC,SET,SENT,THS,0", "PKMZC,SET,SENT,ROT,0",
+             "PKMZC,SET,SENT,XDR,20"]
 
     def replay(self, d, name, cfg, commands):
         stream, rx = os.path.join(d, name + ".csv"), os.path.join(d, name + ".rx.csv")
@@ -180,11 +181,11 @@ class ThroughTheFirmware(unittest.TestCase):
                 log = os.path.join(d, "unit.log")
                 with open(log, "w") as f:
                     f.write(self.replay(d, "release", cfg, self.SETUP))
-                p = run_tool(log, "--period-ms", "40")
+                p = run_tool(log, "--period-ms", "20")
                 self.assertEqual(p.returncode, 0, p.stderr)
                 self.assertTrue(p.stdout.startswith("pitch" if pitch else "roll"), p.stdout)
                 with open(log) as f:
-                    r = pd.read_decay(pd.read_log(f.read().splitlines(), 40))
+                    r = pd.read_decay(pd.read_log(f.read().splitlines(), 20))
                 self.assertAlmostEqual(r["fn_hz"], fn, delta=0.02 * fn)
                 self.assertAlmostEqual(r["zeta"], zeta, delta=0.03)
                 # The unit takes what the tool prints.

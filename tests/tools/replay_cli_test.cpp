@@ -84,10 +84,10 @@ TEST(ReplayCli, MalformedStreamsStopWithTheirLocation) {
 }
 
 // --baud is the firmware's BAUD and the receive line's speed: at 38400 a
-// command arrives and XDR every cycle fits the line; at 4800 it does not.
+// command arrives and XDR every other cycle fits the line; at 4800 it does not.
 TEST(ReplayCli, BaudSetsTheLineSpeed) {
   const std::string rx = write_temp("baud.rx.csv",
-                                    "t_ms,line\n0,$PKMZC,UNLOCK*73\n0,$PKMZC,SET,SENT,XDR,20*4D\n"
+                                    "t_ms,line\n0,$PKMZC,UNLOCK*73\n0,$PKMZC,SET,SENT,XDR,40*4B\n"
                                     "0,$PKMZC,GET,BAUD*0B\n");
   const CliRun fast = run("--mode vector --baud 38400 --rx " + rx + " " + kData + "/level_long.csv");
   ASSERT_EQ(fast.status, 0) << fast.err;
