@@ -77,6 +77,9 @@ add_test(NAME Budget.DspicRam
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/avr_proxy/dspic_ram_estimate.sh $<TARGET_FILE:avr-run> ${COMPASS_PROXY_BUILD_DIR})
 set_tests_properties(Budget.DspicRam PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED avr_proxy_images)
 set_tests_properties(AvrProxy.NoFloatNoHeap PROPERTIES FIXTURES_REQUIRED avr_proxy_images)
+# The dsPIC stack's call-graph estimate: its walk on graphs counted by hand,
+# and on the firmware's image.
+add_test(NAME Budget.StackEstimate COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/dspic_stack_estimate_test.py)
 # README's Budgets table must be what a fresh run gives (tools/budgets.sh).
 add_test(NAME Budget.Table COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/budgets.py --check)
 set_tests_properties(Budget.Table PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED avr_proxy_images)

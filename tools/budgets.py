@@ -81,6 +81,12 @@ def dspic_static_ram():
     return int(re.search(r": (\d+) B", out).group(1))
 
 
+def dspic_stack_estimate():
+    out = run([sys.executable, os.path.join(ROOT, "tools/bench/dspic_stack_estimate.py")]).stdout
+    m = re.search(r"estimate: (\d+) B\n  main loop (\d+) B.*nested by priority, the part's default: (\d+) B", out, re.S)
+    return int(m.group(1)), int(m.group(2)), int(m.group(3))
+
+
 def dspic_flash_estimate(part="msp430"):
     out = run([sys.executable, os.path.join(ROOT, "tools/bench/dspic_flash_estimate.py"), "--part", part]).stdout
     m = re.search(r": (\d+) instructions, (\d+) B", out)
@@ -106,15 +112,22 @@ def table():
     rows.append(("Calibration finish (ellipse fit), AVR proxy: whole / longest pass between two cycles",
                  f"{rep['calibration_finish_cycles']:,} / {rep['calibration_step_worst_cycles']:,} cycles in "
                  f"{rep['calibration_steps']} passes", "the gap between cycles"))
-    stack = max(reps[name][0]["stack_bytes"] for name, _ in IMAGES)
+    painted = max(reps[name][0]["stack_bytes"] for name, _ in IMAGES)
     deepest = max(IMAGES, key=lambda i: reps[i[0]][0]["stack_bytes"])[1]
+    graph, graph_main, graph_nested = dspic_stack_estimate()
+    rows.append(("dsPIC30F4012 stack, **estimate** from the static call graph: clang's MSP430 frames with the "
+                 "dsPIC's 4-byte calls, its interrupt context, one handler at a time (INTCON1.NSTDIS)",
+                 f"{graph} B (the main loop {graph_main} B and its deepest handler); nested by priority, the "
+                 f"part's default, {graph_nested} B", "—"))
+    stack = max(painted, graph)
     static = dspic_static_ram()
     total = static + stack
     verdict = ("within" if total <= RAM_BUDGET else
                ("over 1,536 B, within the 1,792 B allowed a model-based estimator" if total <= RAM_BUDGET_ESTIMATOR
                 else "**over budget**, within the part's 2,048 B" if total <= DSPIC_RAM else "**does not fit the part**"))
     rows.append(("dsPIC30F4012 RAM, **estimate**: static (the dsPIC image in the dsPIC's layout, clang for MSP430) "
-                 f"+ stack (the AVR proxy's painted high-water mark, {deepest})",
+                 f"+ stack, the deeper of the AVR proxy's painted high-water mark ({painted} B, {deepest}) and the "
+                 "call graph's",
                  f"{static:,} + {stack} = {total:,} B: {verdict}", f"{RAM_BUDGET:,} B ({RAM_BUDGET_ESTIMATOR:,} B)"))
     for name, what in (IMAGES[1], IMAGES[3]):
         _, sections = reps[name]

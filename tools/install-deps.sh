@@ -11,7 +11,7 @@ packages=(
   valgrind                        # callgrind counts for the budgets
   gpsd gpsd-clients socat         # the real-client test
   clang libclang-rt-14-dev        # libFuzzer
-  llvm                            # llvm-readelf, llvm-nm: the dsPIC RAM layout (clang for MSP430)
+  llvm                            # llvm-readelf, llvm-nm, llvm-objdump: the dsPIC RAM, stack and flash estimates
   lld                             # links the MSP430 image for the dsPIC flash estimate
   python3-matplotlib              # tools/eval/run.sh's plots
 )

@@ -42,12 +42,17 @@ struct Board {
 
   // Power-up: read and clear why the part reset, then bring up each
   // peripheral. Interrupt priorities: tick 6, UART 5, ADC 4; I2C and NVM
-  // are polled.
+  // are polled. The part nests interrupts by priority unless told not to
+  // (INTCON1.NSTDIS): the handlers are a few microseconds long, so one at a
+  // time loses no tick or character (the priorities still order those
+  // pending together), and the stack then holds the main loop's deepest
+  // path and one handler, not three nested (tools/bench/dspic_stack_estimate.py).
   static compass::port::ResetCause init(uint32_t baud) {
     const uint16_t rcon = Bus::read(sfr::RCON);
     Bus::write(sfr::RCON, 0);  // so the next reset's cause is its own
     Bus::write(sfr::IEC0, 0);
     Bus::write(sfr::IFS0, 0);
+    set<Bus>(flag::NSTDIS);
     Clock::init();
     I2c::init();
     Pendulum::init();

@@ -168,6 +168,9 @@ constexpr uint8_t WR = 15;
 constexpr uint8_t WREN = 14;
 constexpr uint8_t WRERR = 13;
 
+// INTCON1: interrupt nesting disable (the trap flags below it are not used)
+constexpr uint8_t NSTDIS = 15;
+
 // RCON: reset causes
 constexpr uint8_t TRAPR = 15;
 constexpr uint8_t IOPUWR = 14;
@@ -241,6 +244,8 @@ constexpr Flag<sfr::ADCON1, bit::ADON> ADON{};
 constexpr Flag<sfr::NVMCON, bit::WR> WR{};
 constexpr Flag<sfr::NVMCON, bit::WREN> WREN{};
 constexpr Flag<sfr::NVMCON, bit::WRERR> WRERR{};
+// Interrupts one at a time.
+constexpr Flag<sfr::INTCON1, bit::NSTDIS> NSTDIS{};
 }  // namespace flag
 
 // NVMCON operations for the data EEPROM (DS70046 section "Data EEPROM").

@@ -12,7 +12,8 @@ TEST_F(BoardTest, InitReportsTheResetCauseAndClearsIt) {
   EXPECT_EQ(reg(sfr::RCON), 0);
 }
 
-TEST_F(BoardTest, InterruptPrioritiesPutTheTickFirst) {
+TEST_F(BoardTest, InterruptPrioritiesPutTheTickFirstAndHandlersDoNotNest) {
+  EXPECT_TRUE(reg(sfr::INTCON1) & mask(bit::NSTDIS));
   EXPECT_EQ((reg(sfr::IPC0) >> bit::IPC0_T1IP) & 7u, 6u);
   EXPECT_EQ((reg(sfr::IPC2) >> bit::IPC2_U1TXIP) & 7u, 5u);
   EXPECT_EQ((reg(sfr::IPC2) >> bit::IPC2_U1RXIP) & 7u, 5u);
