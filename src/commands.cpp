@@ -54,6 +54,12 @@ const char* speed_source(ShipSpeed::Source s) {
   return "NONE";
 }
 
+// Why, for the error reply: the line or the slots cannot carry the
+// sentences, or a value is out of its range.
+const char* settings_reason(SettingsError e) {
+  return e == SettingsError::kBandwidth ? "BANDWIDTH" : (e == SettingsError::kSlots ? "SLOTS" : "RANGE");
+}
+
 // What validate() objects to, as a field name for the error reply.
 const char* settings_field(SettingsError e) {
   switch (e) {
@@ -316,8 +322,7 @@ CommandAction handle_set(const Sentence& in, CommandContext& c, nmea::SentenceBu
   if (ok) {
     const SettingsError e = validate(c.settings);
     if (e != SettingsError::kNone) {
-      error_reply(r, settings_field(e),
-                  e == SettingsError::kBandwidth ? "BANDWIDTH" : (e == SettingsError::kSlots ? "SLOTS" : "RANGE"));
+      error_reply(r, settings_field(e), settings_reason(e));
       ok = false;
     }
   }

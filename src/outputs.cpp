@@ -101,13 +101,10 @@ void Outputs::begin_cycle(const ChainOutput& out, const Settings& s,
     if (countdown_[k] == 0) countdown_[k] = static_cast<uint16_t>(period / s.control_period_ms);
     --countdown_[k];
   }
-  // Slots: one sentence besides HDG (an alarm first) a slot. At 4800 baud
-  // a line carries 48 bytes in HDG's 100 ms: HDG and one more fit, so HDG
+  // Slots (settings.h), an alarm first. Where not every cycle is one, HDG
   // goes out in its cycle alone and the slot is the second cycle after it,
-  // 40 ms on, while the next HDG is still 60 ms away. At 38400 a cycle
-  // carries 77 bytes, HDG and the longest other together: every cycle is a
-  // slot. validate() holds the sentences due to the slots there are.
-  slot_open_ = s.baud >= 38400 || s.hdg_period_ms == 0 || cycles_since_hdg_ == 1;
+  // 40 ms on, while the next HDG is still 60 ms away.
+  slot_open_ = slots_every_cycle(s) || s.hdg_period_ms == 0 || cycles_since_hdg_ == 1;
   cycles_since_hdg_ = hdg_due_ ? 0 : static_cast<uint16_t>(cycles_since_hdg_ < 0xFFFF ? cycles_since_hdg_ + 1 : 0xFFFF);
   cursor_ = 0;
   alarm_checked_ = false;

@@ -85,14 +85,13 @@ SettingsError validate(const Settings& s) {
   if (s.baud != 4800 && s.baud != 38400) return SettingsError::kBaud;
   // 8N1: ten bits a byte; keep 20 % of the line free.
   if (sentence_bytes_per_second(s) * 10u > s.baud * 8u / 10u) return SettingsError::kBandwidth;
-  // Each sentence besides HDG needs a cycle of its own (Outputs: at 4800
-  // baud the one after each HDG, at 38400 every cycle): per second, no more
-  // of them due than such cycles come, or one would wait and be merged
-  // with its next, going out slower than set.
+  // Each sentence besides HDG needs a slot (slots_every_cycle): per
+  // second, no more of them due than slots come, or one would wait and be
+  // merged with its next, going out slower than set.
   const uint16_t others[] = {s.hdm_period_ms, s.hdt_period_ms, s.ths_period_ms, s.rot_period_ms, s.xdr_period_ms};
   uint32_t due_x1000 = 0;
   for (const uint16_t period : others) due_x1000 += rate_x1000(1, period);
-  if (due_x1000 > rate_x1000(1, s.baud >= 38400 ? s.control_period_ms : s.hdg_period_ms)) {
+  if (due_x1000 > rate_x1000(1, slots_every_cycle(s) ? s.control_period_ms : s.hdg_period_ms)) {
     return SettingsError::kSlots;
   }
   return SettingsError::kNone;

@@ -162,6 +162,13 @@ enum class SettingsError : uint8_t {
 // Bytes a second the sentence set needs at its longest, alarms included.
 uint32_t sentence_bytes_per_second(const Settings& s);
 
+// The sentences besides HDG go out one a slot (Outputs). At 4800 baud a
+// line carries 48 bytes in HDG's 100 ms, HDG and one more: the slot is one
+// cycle in each HDG period. At 38400 a cycle carries 77 bytes, HDG and the
+// longest other together: every cycle is a slot. validate() holds the
+// sentences due to the slots there are.
+constexpr bool slots_every_cycle(const Settings& s) { return s.baud >= 38400; }
+
 // The first field that is out of range, or kNone.
 SettingsError validate(const Settings& s);
 

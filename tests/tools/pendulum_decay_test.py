@@ -26,13 +26,9 @@ GENERATOR = os.path.join(ROOT, "tools", "streams", "ship_motion.py")
 sys.path.insert(0, os.path.dirname(TOOL))
 sys.path.insert(0, os.path.join(ROOT, "tools", "streams"))
 import pendulum_decay as pd  # noqa: E402
-from ship_motion import nmea_checksum  # noqa: E402
+from ship_motion import nmea_sentence as sentence  # noqa: E402
 
 REPLAY = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(ROOT, "build", "host", "bin", "compass-replay")
-
-
-def sentence(body):
-    return f"${body}*{nmea_checksum(body):02X}"
 
 
 def release(fn, zeta, deflection=10.0, period_s=0.02, held_s=1.0, after_s=6.0, noise=0.05, seed=1):

@@ -53,12 +53,7 @@ def measure(part="msp430"):
     target, emulation = PARTS[part]
     flags = target + [f for f in dspic_static_ram.FLAGS if not f.startswith("--target=")]
     with tempfile.TemporaryDirectory() as d:
-        objs = []
-        for i, src in enumerate(dspic_static_ram.sources()):
-            obj = os.path.join(d, f"{i}.o")
-            subprocess.run(["clang++", *flags, "-ffunction-sections", "-fdata-sections", "-c",
-                            os.path.join(dspic_static_ram.ROOT, src), "-o", obj], check=True)
-            objs.append(obj)
+        objs = dspic_static_ram.compile_objects(d, flags + ["-ffunction-sections", "-fdata-sections"])
         image = os.path.join(d, "image.elf")
         entry = roots()
         link = ["ld.lld", *emulation, "--gc-sections", "-e", entry[0]]

@@ -61,11 +61,8 @@ def build():
     flags = dspic_static_ram.FLAGS + ["-ffunction-sections", "-fdata-sections", "-fstack-usage"]
     frames, refs, indirect, data = {}, {}, [], set()
     with tempfile.TemporaryDirectory() as d:
-        for i, src in enumerate(dspic_static_ram.sources()):
-            obj = os.path.join(d, f"{i}.o")
-            subprocess.run(["clang++", *flags, "-c", os.path.join(dspic_static_ram.ROOT, src), "-o", obj],
-                           check=True)
-            with open(os.path.join(d, f"{i}.su")) as f:
+        for obj in dspic_static_ram.compile_objects(d, flags):
+            with open(obj[:-2] + ".su") as f:
                 for line in f:
                     loc, size, kind = line.rstrip("\n").split("\t")
                     name = loc.rsplit(":", 1)[1]

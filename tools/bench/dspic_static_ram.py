@@ -33,6 +33,17 @@ def sources():
     return ["hal/dspic30f4012/main.cpp", "hal/dspic30f4012/vectors.cpp"] + names
 
 
+def compile_objects(d, flags=FLAGS):
+    """The dsPIC image's objects in folder d, one a source (i.o; a
+    -fstack-usage flag puts its i.su beside it)."""
+    objs = []
+    for i, src in enumerate(sources()):
+        obj = os.path.join(d, f"{i}.o")
+        subprocess.run(["clang++", *flags, "-c", os.path.join(ROOT, src), "-o", obj], check=True)
+        objs.append(obj)
+    return objs
+
+
 def writable_sections(obj):
     out = subprocess.run(["llvm-readelf", "-S", "--wide", obj], check=True, text=True,
                          capture_output=True).stdout
@@ -57,9 +68,7 @@ def symbols(obj):
 def measure():
     sections, objects = {}, {}
     with tempfile.TemporaryDirectory() as d:
-        for i, src in enumerate(sources()):
-            obj = os.path.join(d, f"{i}.o")
-            subprocess.run(["clang++", *FLAGS, "-c", os.path.join(ROOT, src), "-o", obj], check=True)
+        for obj in compile_objects(d):
             sections.update(writable_sections(obj))
             for size, name in symbols(obj):
                 objects[name] = size

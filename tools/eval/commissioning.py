@@ -74,7 +74,7 @@ def run(binary, out):
     body = "PKMZC,SET,VAR,-7.5"
     with open(rx_gnss) as f:
         lines = [line for line in f if "RMC" not in line]
-    lines.insert(2, f"0,${body}*{ship_motion.nmea_checksum(body):02X}\n")  # after the header and UNLOCK
+    lines.insert(2, f"0,{ship_motion.nmea_sentence(body)}\n")  # after the header and UNLOCK
     with open(rx_level, "w") as g:
         g.writelines(lines)
     results = {}

@@ -86,7 +86,7 @@ def write_rx(path, commands):
     with open(path, "w") as f:
         f.write("t_ms,line\n")
         for t, body in commands:
-            f.write(f"{t},${body}*{ship_motion.nmea_checksum(body):02X}\n")
+            f.write(f"{t},{ship_motion.nmea_sentence(body)}\n")
 
 
 def run_replay(stream, mode, cfg, trace, rx=None):

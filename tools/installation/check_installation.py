@@ -38,13 +38,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, os.path.join(ROOT, "tools", "streams"))
 sys.path.insert(0, os.path.join(ROOT, "tools", "eval"))
 from metrics import wrap180  # noqa: E402
-from ship_motion import nmea_checksum  # noqa: E402
+from ship_motion import nmea_sentence as sentence  # noqa: E402
 
 WINDOW_S = 30.0
-
-
-def sentence(body):
-    return f"${body}*{nmea_checksum(body):02X}"
 
 
 def parse_values(text):

@@ -36,7 +36,7 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "tools", "streams"))
-from ship_motion import nmea_checksum  # noqa: E402
+from ship_motion import nmea_checksum, nmea_sentence  # noqa: E402
 
 # The unit's ranges (SET,PEND: README "Settings").
 FN_RANGE_HZ = (0.20, 5.00)
@@ -252,7 +252,7 @@ def read_decay(samples, axis="auto"):
 
 def set_commands(r):
     bodies = [f"PKMZC,SET,PEND,FN,{r['fn_hz']:.2f}", f"PKMZC,SET,PEND,ZETA,{r['zeta']:.2f}"]
-    return [f"${b}*{nmea_checksum(b):02X}" for b in bodies]
+    return [nmea_sentence(b) for b in bodies]
 
 
 def main(argv):

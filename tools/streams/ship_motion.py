@@ -444,7 +444,7 @@ class Scenario:
     def rx_lines(self):
         """(t_ms, line) for the receive line: commands and GNSS sentences."""
         c = self.c
-        out = [(int(t), "$" + body + f"*{nmea_checksum(body):02X}") for t, body in c["rx_commands"]]
+        out = [(int(t), nmea_sentence(body)) for t, body in c["rx_commands"]]
         g = c["gnss"]
         if g:
             rng = random.Random(c["seed"] + 7)
@@ -487,7 +487,7 @@ class Scenario:
                         body = f"VWVHW,{hdg:.1f},T,{(hdg - var) % 360:.1f},M,{stw:.2f},N,{stw * 1.852:.2f},K"
                     else:
                         raise SystemExit(f"ship_motion: unknown GNSS sentence {s}")
-                    out.append((ms, "$" + body + f"*{nmea_checksum(body):02X}"))
+                    out.append((ms, nmea_sentence(body)))
                 lat += vn * period / 111320.0
                 lon += ve * period / (111320.0 * math.cos(math.radians(lat)))
                 t += period
@@ -500,6 +500,11 @@ def nmea_checksum(body):
     for ch in body:
         x ^= ord(ch)
     return x
+
+
+def nmea_sentence(body):
+    """$body*hh: a sentence as it goes on the line, without CR LF."""
+    return f"${body}*{nmea_checksum(body):02X}"
 
 
 HEADER = ("t_ms,cmps_bearing,cmps_s1,cmps_s2,pot_x,pot_y,true_heading,true_pitch,true_roll,"
