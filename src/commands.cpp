@@ -1,5 +1,6 @@
 #include "compass/commands.h"
 
+#include "compass/fixed_point.h"
 #include "compass/nmea_fields.h"
 #include "compass/setting_table.h"
 
@@ -133,12 +134,40 @@ void get_value(const SettingRow& row, uint8_t which, const CommandContext& c,
   }
 }
 
+// CALDATA's five numbers, checked as a whole, written in place (handle_set
+// puts the bytes back if refused). Out of line, so that its values are not
+// on the stack under every other SET.
+COMPASS_NOINLINE bool set_calibration(const SettingRow& row, const Sentence& in, uint8_t first, Settings& copy,
+                                      nmea::SentenceBuilder& r) {
+  SensorCalibration& cal = copy.sensor;
+  bool offsets_fit = true;
+  for (uint8_t k = 0; k < 5; ++k) {
+    int32_t x = 0;
+    if (!parse_fixed(in.field(static_cast<uint8_t>(first + k)), 0, x)) {
+      error_reply(r, "VALUE", "RANGE");
+      return false;
+    }
+    if (k < 2) {
+      offsets_fit = offsets_fit && x >= -32768 && x <= 32767;
+      (k == 0 ? cal.offset1 : cal.offset2) = static_cast<int16_t>(x);
+    } else {
+      (k == 2 ? cal.g11_q16 : (k == 3 ? cal.g21_q16 : cal.g22_q16)) = x;
+    }
+  }
+  cal.field = static_cast<uint16_t>(kCalibratedField);
+  if (!offsets_fit || !sensor_calibration_plausible(cal)) {
+    error_reply(r, row.name, "IMPLAUSIBLE");
+    return false;
+  }
+  return true;
+}
+
 // ---- SET: the value, parsed into a copy of the settings. False after an
 // error reply.
 
-bool set_value(const SettingRow& row, uint8_t which, const Sentence& in, uint8_t first,
-               CommandContext& c, Settings& copy, nmea::SentenceBuilder& r) {
-  const Field& value = in.field[first];
+COMPASS_NOINLINE bool set_value(const SettingRow& row, uint8_t which, const Sentence& in, uint8_t first,
+                                CommandContext& c, Settings& copy, nmea::SentenceBuilder& r) {
+  const Field value = in.field(first);
   const uint8_t values = static_cast<uint8_t>(in.count - first);
   const uint8_t wanted = row.kind == ValueKind::kCalData ? 5 : 1;
   // FIELDS
@@ -152,7 +181,7 @@ bool set_value(const SettingRow& row, uint8_t which, const Sentence& in, uint8_t
   }
   // VALUE
   for (uint8_t k = first; k < in.count; ++k) {
-    if (in.field[k].empty()) {
+    if (in.field(k).empty()) {
       error_reply(r, "VALUE", "EMPTY");
       return false;
     }
@@ -213,24 +242,8 @@ bool set_value(const SettingRow& row, uint8_t which, const Sentence& in, uint8_t
       }
       c.speed.by_hand(static_cast<uint16_t>(v));
       return true;
-    case ValueKind::kCalData: {
-      int32_t x[5];
-      for (uint8_t k = 0; k < 5; ++k) {
-        if (!parse_fixed(in.field[first + k], 0, x[k])) {
-          error_reply(r, "VALUE", "RANGE");
-          return false;
-        }
-      }
-      const SensorCalibration cal{static_cast<int16_t>(x[0]), static_cast<int16_t>(x[1]), x[2], x[3],
-                                  x[4], static_cast<uint16_t>(kCalibratedField)};
-      if (x[0] < -32768 || x[0] > 32767 || x[1] < -32768 || x[1] > 32767 ||
-          !sensor_calibration_plausible(cal)) {
-        error_reply(r, row.name, "IMPLAUSIBLE");
-        return false;
-      }
-      copy.sensor = cal;
-      return true;
-    }
+    case ValueKind::kCalData:
+      return set_calibration(row, in, first, copy, r);
     case ValueKind::kCalStatus:
     case ValueKind::kResetCause:
       break;
@@ -245,11 +258,11 @@ bool set_value(const SettingRow& row, uint8_t which, const Sentence& in, uint8_t
 // after an error reply.
 bool find(const Sentence& in, const SettingRow*& row, uint8_t& which, uint8_t& next,
           nmea::SentenceBuilder& r) {
-  if (in.count < 3 || in.field[2].empty()) {
+  if (in.count < 3 || in.field(2).empty()) {
     error_reply(r, "NAME", "MISSING");
     return false;
   }
-  row = find_setting(in.field[2].p, in.field[2].n);
+  row = find_setting(in.field(2).p, in.field(2).n);
   if (row == nullptr) {
     error_reply(r, "NAME", "UNKNOWN");
     return false;
@@ -261,7 +274,7 @@ bool find(const Sentence& in, const SettingRow*& row, uint8_t& which, uint8_t& n
     error_reply(r, "WHICH", "MISSING");
     return false;
   }
-  const int8_t k = select(row->selector, in.field[3].p, in.field[3].n);
+  const int8_t k = select(row->selector, in.field(3).p, in.field(3).n);
   if (k < 0) {
     error_reply(r, selector_error(row->selector), "UNKNOWN");
     return false;
@@ -271,7 +284,7 @@ bool find(const Sentence& in, const SettingRow*& row, uint8_t& which, uint8_t& n
   return true;
 }
 
-CommandAction handle_get(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
+COMPASS_NOINLINE CommandAction handle_get(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
   const SettingRow* row = nullptr;
   uint8_t which = 0, next = 0;
   if (!find(in, row, which, next, r)) return CommandAction::kNone;
@@ -281,7 +294,7 @@ CommandAction handle_get(const Sentence& in, CommandContext& c, nmea::SentenceBu
   }
   reply_start(r);
   r.text_field(row->name);
-  if (row->selector != Selector::kNone) r.text_field(Word(in.field[3]).text);
+  if (row->selector != Selector::kNone) r.text_field(Word(in.field(3)).text);
   get_value(*row, which, c, r);
   r.finish();
   return CommandAction::kNone;
@@ -302,7 +315,7 @@ bool allowed(CommandContext& c, const char* what, bool refused_while_calibrating
   return true;
 }
 
-CommandAction handle_set(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
+COMPASS_NOINLINE CommandAction handle_set(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
   const SettingRow* row = nullptr;
   uint8_t which = 0, next = 0;
   if (!find(in, row, which, next, r)) return CommandAction::kNone;
@@ -320,7 +333,9 @@ CommandAction handle_set(const Sentence& in, CommandContext& c, nmea::SentenceBu
   for (uint8_t k = 0; k < span.size; ++k) kept[k] = bytes[k];
   bool ok = set_value(*row, which, in, next, c, c.settings, r);
   if (ok) {
-    const SettingsError e = validate(c.settings);
+    // The sentences must fit the line now as well as after the next start.
+    SettingsError e = validate(c.settings);
+    if (e == SettingsError::kNone && c.line_baud != c.settings.baud) e = sentences_fit(c.settings, c.line_baud);
     if (e != SettingsError::kNone) {
       error_reply(r, settings_field(e), settings_reason(e));
       ok = false;
@@ -337,10 +352,10 @@ CommandAction handle_set(const Sentence& in, CommandContext& c, nmea::SentenceBu
 
 // CAL, SAVE, DEFAULTS, REBOOT: the word after the command (or none), then
 // LOCKED, CALIBRATING and FIELDS.
-CommandAction handle_protected(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
-  const Field& cmd = in.field[1];
+COMPASS_NOINLINE CommandAction handle_protected(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
+  const Field cmd = in.field(1);
   const bool has_sub = in.count > 2;
-  const Field sub = has_sub ? in.field[2] : Field{"", 0};
+  const Field sub = has_sub ? in.field(2) : Field{"", 0};
   CommandAction action = CommandAction::kNone;
   const char* what = nullptr;
   bool calibration_refuses = false;
@@ -361,9 +376,9 @@ CommandAction handle_protected(const Sentence& in, CommandContext& c, nmea::Sent
       action = CommandAction::kCalibrationFinishFit;
       if (in.count > 3) {
         fields = 4;
-        if (in.field[3].is("PAPER")) {
+        if (in.field(3).is("PAPER")) {
           action = CommandAction::kCalibrationFinishPaper;
-        } else if (!in.field[3].is("FIT")) {
+        } else if (!in.field(3).is("FIT")) {
           error_reply(r, "CAL", "UNKNOWN");
           return CommandAction::kNone;
         }
@@ -458,17 +473,17 @@ CommandAction handle_line(const char* line, uint8_t length, CommandContext& c,
     case nmea::Framing::kNotASentence:
       return CommandAction::kNone;
   }
-  if (!ours || !in.field[0].is("PKMZC")) {
+  if (!ours || !in.field(0).is("PKMZC")) {
     c.ship = read_ship_sentence(in, c.line_start_ms, c.variation, c.speed, c.utc);
     return c.ship.fix || c.ship.acknowledged != 0 ? CommandAction::kShipSentence
                                                   : CommandAction::kNone;
   }
   // COMMAND
-  if (in.count < 2 || in.field[1].empty()) {
+  if (in.count < 2 || in.field(1).empty()) {
     error_reply(reply, "COMMAND", "MISSING");
     return CommandAction::kNone;
   }
-  const Field& cmd = in.field[1];
+  const Field cmd = in.field(1);
   if (cmd.is("GET")) return handle_get(in, c, reply);
   if (cmd.is("SET")) return handle_set(in, c, reply);
   if (cmd.is("UNLOCK") || cmd.is("LOCK")) {

@@ -48,30 +48,41 @@ void HeadingChain::restart(const Settings& settings) {
 }
 
 void HeadingChain::step_vector(const ChainInput& in, bool have_bearing) {
-  const auto tilt_in_range = [this] {
-    return out_.pitch_cdeg <= kMaxTiltCdeg && out_.pitch_cdeg >= -kMaxTiltCdeg && out_.roll_cdeg <= kMaxTiltCdeg &&
-           out_.roll_cdeg >= -kMaxTiltCdeg;
-  };
   out_.heading_valid = have_bearing && out_.tilt_valid && tilt_in_range();
   if (!out_.heading_valid) return;
-  // ALIGN turns the calibrated sensor vector, before the tilt is applied:
-  // the rotation a level swing leaves (soft iron, skew, mounting) lies
-  // between the sensor's axes and the ship's, in which the pendulum reads.
-  // psi = atan2(-y, x), so psi + A is (x cos A + y sin A, y cos A - x sin A).
-  const Vec2 c = apply_calibration(settings_->sensor, in.sensor1, in.sensor2);
-  const Vec2 b{static_cast<int32_t>(round_shift64(int64_t{c.x} * align_cos_q30_ + int64_t{c.y} * align_sin_q30_, 30)),
-               static_cast<int32_t>(round_shift64(int64_t{c.y} * align_cos_q30_ - int64_t{c.x} * align_sin_q30_, 30))};
   // At sea: the field and the tilt in the pendulum's matched frame, the
-  // accelerations' tilt removed (sea_compensation.h).
+  // accelerations' tilt removed (sea_compensation.h). The steps before and
+  // after are out of line, so that their frames are not on the stack under
+  // the compensation's (the firmware's deepest path).
   const int32_t speed = static_cast<int32_t>(int64_t{in.speed_cm_s} * sea::kOne / 100);
   const sea::SeaCompensation::Output sea =
-      sea_.step(b, sea::Tilt{sea::rad_from_cdeg(out_.pitch_cdeg), sea::rad_from_cdeg(out_.roll_cdeg)}, speed);
+      sea_.step(aligned_field(in), sea::Tilt{sea::rad_from_cdeg(out_.pitch_cdeg), sea::rad_from_cdeg(out_.roll_cdeg)},
+                speed);
   out_.pitch_cdeg = sea::cdeg_from_rad(sea.tilt.pitch);
   out_.roll_cdeg = sea::cdeg_from_rad(sea.tilt.roll);
   // The compensation can carry a reading near the limit past it: the same
   // limit holds for the tilt the heading is computed with.
   out_.heading_valid = tilt_in_range();
   if (!out_.heading_valid) return;
+  heading_from(sea);
+}
+
+bool HeadingChain::tilt_in_range() const {
+  return out_.pitch_cdeg <= kMaxTiltCdeg && out_.pitch_cdeg >= -kMaxTiltCdeg && out_.roll_cdeg <= kMaxTiltCdeg &&
+         out_.roll_cdeg >= -kMaxTiltCdeg;
+}
+
+Vec2 HeadingChain::aligned_field(const ChainInput& in) const {
+  // ALIGN turns the calibrated sensor vector, before the tilt is applied:
+  // the rotation a level swing leaves (soft iron, skew, mounting) lies
+  // between the sensor's axes and the ship's, in which the pendulum reads.
+  // psi = atan2(-y, x), so psi + A is (x cos A + y sin A, y cos A - x sin A).
+  const Vec2 c = apply_calibration(settings_->sensor, in.sensor1, in.sensor2);
+  return Vec2{static_cast<int32_t>(round_shift64(int64_t{c.x} * align_cos_q30_ + int64_t{c.y} * align_sin_q30_, 30)),
+              static_cast<int32_t>(round_shift64(int64_t{c.y} * align_cos_q30_ - int64_t{c.x} * align_sin_q30_, 30))};
+}
+
+void HeadingChain::heading_from(const sea::SeaCompensation::Output& sea) {
   int32_t vertical = vertical_field_;
   if (settings_->sensor.field == 0) {
     // Never calibrated: take the measured magnitude as the horizontal

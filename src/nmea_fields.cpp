@@ -21,6 +21,7 @@ bool Field::is(const char* s) const {
 }
 
 Framing split(const char* line, uint8_t length, Sentence& out) {
+  out.line = line;
   out.count = 0;
   out.too_many = false;
   if (length < 6 || (line[0] != '$' && line[0] != '!')) return Framing::kNotASentence;
@@ -36,7 +37,8 @@ Framing split(const char* line, uint8_t length, Sentence& out) {
   for (uint8_t i = 1; i <= star; ++i) {
     if (i == star || line[i] == ',') {
       if (out.count < kMaxFields) {
-        out.field[out.count++] = Field{line + start, static_cast<uint8_t>(i - start)};
+        out.at[out.count] = start;
+        out.length[out.count++] = static_cast<uint8_t>(i - start);
       } else {
         out.too_many = true;
       }

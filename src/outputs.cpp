@@ -30,7 +30,8 @@ int16_t wrapped_tenths(int32_t tenths) {
 
 }  // namespace
 
-void Outputs::configure(const Settings& s) {
+void Outputs::configure(const Settings& s, uint32_t line_baud) {
+  every_cycle_slot_ = slots_every_cycle(line_baud);
   for (uint8_t k = 0; k < kKinds; ++k) countdown_[k] = 0;
   pending_ = 0;
   cycles_since_hdg_ = 0;
@@ -104,7 +105,7 @@ void Outputs::begin_cycle(const ChainOutput& out, const Settings& s,
   // Slots (settings.h), an alarm first. Where not every cycle is one, HDG
   // goes out in its cycle alone and the slot is the second cycle after it,
   // 40 ms on, while the next HDG is still 60 ms away.
-  slot_open_ = slots_every_cycle(s) || s.hdg_period_ms == 0 || cycles_since_hdg_ == 1;
+  slot_open_ = every_cycle_slot_ || s.hdg_period_ms == 0 || cycles_since_hdg_ == 1;
   cycles_since_hdg_ = hdg_due_ ? 0 : static_cast<uint16_t>(cycles_since_hdg_ < 0xFFFF ? cycles_since_hdg_ + 1 : 0xFFFF);
   cursor_ = 0;
   alarm_checked_ = false;

@@ -148,7 +148,8 @@ inline BodyRates body_rates(const Motion& m, const Trig& t) {
 // motion held to a ship's (kMaxRate, kMaxAngularAcceleration) and the arm
 // to 50 m, |w| < 1, |w'| < 2 and each product below stays under 100 m/s^2
 // (Q24 holds 128); their sums are held to 2 g.
-inline Vec3 arm_acceleration(const Motion& m, const Trig& t, const Arm& r) {
+// Out of line, so that the rates are off the stack while the tilt is found.
+COMPASS_NOINLINE Vec3 arm_acceleration(const Motion& m, const Trig& t, const Arm& r) {
   const BodyRates w = body_rates(m, t);
   const int32_t wx = mul(w.q, r.z) - mul(w.r, r.y);
   const int32_t wy = mul(w.r, r.x) - mul(w.p, r.z);

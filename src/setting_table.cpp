@@ -172,7 +172,6 @@ FieldSpan field_span(const SettingRow& row, uint8_t which) {
       return FieldSpan{static_cast<uint8_t>(row.offset + which * row.stride), row.width};
   }
 }
-static_assert(sizeof(SensorCalibration) <= kMaxSpan, "a calibration fits the undo");
 static_assert(offsetof(Settings, manual_variation_set) < offsetof(Settings, manual_variation_tenths),
               "VAR's flag comes before its value");
 

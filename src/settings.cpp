@@ -83,15 +83,19 @@ SettingsError validate(const Settings& s) {
   }
   if (s.speed_lapse_s < 1 || s.speed_lapse_s > 60) return SettingsError::kSpeedLapse;
   if (s.baud != 4800 && s.baud != 38400) return SettingsError::kBaud;
+  return sentences_fit(s, s.baud);
+}
+
+SettingsError sentences_fit(const Settings& s, uint32_t baud) {
   // 8N1: ten bits a byte; keep 20 % of the line free.
-  if (sentence_bytes_per_second(s) * 10u > s.baud * 8u / 10u) return SettingsError::kBandwidth;
+  if (sentence_bytes_per_second(s) * 10u > baud * 8u / 10u) return SettingsError::kBandwidth;
   // Each sentence besides HDG needs a slot (slots_every_cycle): per
   // second, no more of them due than slots come, or one would wait and be
   // merged with its next, going out slower than set.
   const uint16_t others[] = {s.hdm_period_ms, s.hdt_period_ms, s.ths_period_ms, s.rot_period_ms, s.xdr_period_ms};
   uint32_t due_x1000 = 0;
   for (const uint16_t period : others) due_x1000 += rate_x1000(1, period);
-  if (due_x1000 > rate_x1000(1, slots_every_cycle(s) ? s.control_period_ms : s.hdg_period_ms)) {
+  if (due_x1000 > rate_x1000(1, slots_every_cycle(baud) ? s.control_period_ms : s.hdg_period_ms)) {
     return SettingsError::kSlots;
   }
   return SettingsError::kNone;

@@ -51,6 +51,7 @@ struct CommandContext {
   port::ResetCause reset_cause;
   uint32_t now_ms;
   uint32_t line_start_ms;  // when the line's '$' arrived
+  uint32_t line_baud;      // the line as it is open (BAUD applies at the next start)
   ShipSentenceResult ship;  // out: what another talker's sentence gave
 };
 

@@ -38,8 +38,9 @@ class Firmware {
   static_assert(port::check_board<Board>(), "the board provides every port");
 
  public:
-  explicit Firmware(const Settings& settings) : settings_(settings), chain_(settings_) {
-    outputs_.configure(settings_);
+  explicit Firmware(const Settings& settings)
+      : settings_(settings), chain_(settings_), line_baud_(settings_.baud) {
+    outputs_.configure(settings_, line_baud_);
   }
   // The chain refers to this object's settings, so a copy must refer to its
   // own: copies are made only through restart().
@@ -49,6 +50,7 @@ class Firmware {
   // Power-up state with these settings: RAM as a reset leaves it.
   void restart(const Settings& settings, port::ResetCause cause = port::ResetCause::kPowerOn) {
     settings_ = settings;
+    line_baud_ = settings_.baud;
     chain_.restart(settings_);
     calibration_.abort();
     counters_ = FirmwareCounters{};
@@ -58,7 +60,7 @@ class Firmware {
     hdg_count_ = 0;
     cycles_to_calibration_sample_ = 0;
     outputs_ = Outputs();
-    outputs_.configure(settings_);
+    outputs_.configure(settings_, line_baud_);
     alarms_ = AlarmSet();
     monitor_ = AlarmMonitor();
     variation_ = Variation();
@@ -248,8 +250,10 @@ class Firmware {
       if (Board::Serial::idle()) Board::reset();  // the reply has gone
     } else if (Board::Serial::tx_free() >= kReplyRoom) {
       // A line is read only when its longest reply will fit: it waits in
-      // the receive ring rather than lose its answer.
-      input_line(now);
+      // the receive ring rather than lose its answer. What it asks for is
+      // done once its line and reply are off the stack.
+      const CommandAction a = input_line(now);
+      if (a != CommandAction::kNone) act(a);
     }
   }
 
@@ -291,7 +295,12 @@ class Firmware {
       if (calibration_.step()) break;
     }
     pending_finish_ = PendingFinish::kNone;
-    const CalibrationResult& r = calibration_.result();
+    finished(calibration_.result());
+  }
+
+  // Out of line, so that its reply is not on the stack under the finish's
+  // steps (the firmware's deepest paths).
+  COMPASS_NOINLINE void finished(const CalibrationResult& r) {
     if (r.verdict == CalibrationVerdict::kOk) {
       settings_.sensor = r.calibration();
       if (r.deviation_fitted && r.deviation.status == DeviationStatus::kOk) apply_deviation(r.deviation);
@@ -346,31 +355,36 @@ class Firmware {
     queue(reply);
   }
 
-  COMPASS_NOINLINE void input_line(uint32_t now) {
+  // Reads and answers a line; what it asks for beyond that is returned, for
+  // act(), except another talker's data, which is taken here.
+  COMPASS_NOINLINE CommandAction input_line(uint32_t now) {
     char line[nmea::kMaxSentenceLength];
     uint32_t start_ms = now;
     // 82 characters with CR LF: 80 before them.
     const uint8_t n = Board::Serial::read_line(line, sizeof line - 2u, start_ms);
-    if (n == 0) return;
+    if (n == 0) return CommandAction::kNone;
     nmea::SentenceBuilder reply;
     if (n == port::kLineTooLong) {
       error_reply(reply, "LINE", "TOOLONG");
       queue(reply);
-      return;
+      return CommandAction::kNone;
     }
     CommandContext context{settings_, variation_, speed_, utc_,       protection_,
-                           calibrating(), reset_cause_, now, start_ms, ShipSentenceResult{}};
+                           calibrating(), reset_cause_, now, start_ms, line_baud_, ShipSentenceResult{}};
     const CommandAction a = handle_line(line, n, context, reply);
     if (reply.size() != 0) queue(reply);
-    act(a, context, reply, now);
+    if (a != CommandAction::kShipSentence) return a;
+    if (context.ship.acknowledged != 0) alarms_.acknowledge(context.ship.acknowledged);
+    if (context.ship.fix) take_fix(context.ship.gnss, now);
+    return CommandAction::kNone;
   }
 
-  void act(CommandAction a, const CommandContext& context, nmea::SentenceBuilder& reply,
-           uint32_t now) {
+  COMPASS_NOINLINE void act(CommandAction a) {
+    nmea::SentenceBuilder reply;
     switch (a) {
       case CommandAction::kSettingsChanged:
         chain_.configure(settings_);
-        outputs_.configure(settings_);
+        outputs_.configure(settings_, line_baud_);
         break;
       case CommandAction::kSave:
         store_.begin(settings_);
@@ -383,7 +397,7 @@ class Firmware {
           settings_ = kDefaultSettings;
         }
         chain_.configure(settings_);
-        outputs_.configure(settings_);
+        outputs_.configure(settings_, line_baud_);
         ok_reply(reply, "DEFAULTS");
         queue(reply);
         break;
@@ -411,10 +425,6 @@ class Firmware {
         ok_reply(reply, "REBOOT");
         queue(reply);
         reboot_pending_ = true;
-        break;
-      case CommandAction::kShipSentence:
-        if (context.ship.acknowledged != 0) alarms_.acknowledge(context.ship.acknowledged);
-        if (context.ship.fix) take_fix(context.ship.gnss, now);
         break;
       default:
         break;
@@ -457,6 +467,9 @@ class Firmware {
   Protection protection_;
   CalibrationSession calibration_;
   SettingsStore<typename Board::Storage> store_;
+  // The board opens the line at the settings' BAUD at a start (restart);
+  // a SET,BAUD waits for the next.
+  uint32_t line_baud_;
   port::FrontendReading last_front_{};
   uint8_t cycles_to_calibration_sample_ = 0;
   PendingFinish pending_finish_ = PendingFinish::kNone;

@@ -60,6 +60,11 @@ class HeadingChain {
 
  private:
   void step_vector(const ChainInput& in, bool have_bearing);
+  bool tilt_in_range() const;
+  // The calibrated field turned by ALIGN; the heading from the compensated
+  // field and tilt. Out of line: see step_vector.
+  COMPASS_NOINLINE Vec2 aligned_field(const ChainInput& in) const;
+  COMPASS_NOINLINE void heading_from(const sea::SeaCompensation::Output& sea);
 
   const Settings* settings_ = nullptr;
   int32_t vertical_field_ = 0;  // Z = H tan(dip), for the calibrated H

@@ -24,14 +24,21 @@ enum class Framing : uint8_t {
 
 constexpr uint8_t kMaxFields = 16;
 
+// The fields as offsets into the line, two bytes each rather than a
+// pointer and a length (the command path is the firmware's deepest stack).
 struct Sentence {
-  Field field[kMaxFields];  // field[0] is the address (talker and formatter)
-  uint8_t count;            // fields kept
-  bool too_many;            // more fields than kMaxFields arrived
+  const char* line;
+  uint8_t at[kMaxFields];      // each field's first character in the line
+  uint8_t length[kMaxFields];
+  uint8_t count;               // fields kept
+  bool too_many;               // more fields than kMaxFields arrived
+  // Field k; field(0) is the address (talker and formatter). Empty past
+  // the last field kept.
+  Field field(uint8_t k) const { return k < count ? Field{line + at[k], length[k]} : Field{line, 0}; }
 };
 
 // Checks the framing and checksum of a line (from '$' or '!', without CR
-// LF) and splits it. The address field is field[0].
+// LF) and splits it. The address field is field(0).
 Framing split(const char* line, uint8_t length, Sentence& out);
 
 // A decimal number with at most `decimals` digits after the point, scaled

@@ -19,8 +19,10 @@ namespace compass {
 class Outputs {
  public:
   // Starts every sentence's schedule afresh (each is due in the first
-  // cycle) and takes ROT's damping from the settings.
-  void configure(const Settings& s);
+  // cycle) and takes ROT's damping from the settings; the slots are those
+  // of the line as it is open (line_baud), which BAUD changes only at the
+  // next start.
+  void configure(const Settings& s, uint32_t line_baud);
 
   // Once per control cycle, with the chain's output and the variation now.
   void begin_cycle(const ChainOutput& out, const Settings& s, const Variation::Value& variation,
@@ -46,6 +48,7 @@ class Outputs {
   uint8_t pending_ = 0;    // bit k: kind k was due and waits for its slot
   uint8_t cursor_ = kKinds + 1;
   bool slot_open_ = false;     // this cycle may carry one sentence besides HDG
+  bool every_cycle_slot_ = false;  // slots_every_cycle(line_baud)
   uint16_t cycles_since_hdg_ = 0;
   bool alarm_checked_ = true;
   bool hdg_sent_ = false;

@@ -79,7 +79,7 @@ struct FieldSpan {
   uint8_t offset;
   uint8_t size;
 };
-constexpr uint8_t kMaxSpan = 24;
+constexpr uint8_t kMaxSpan = sizeof(SensorCalibration);  // the widest row (tested)
 FieldSpan field_span(const SettingRow& row, uint8_t which);
 
 // DEFAULTS: the factory settings, keeping the installation rows of `s`.

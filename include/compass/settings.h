@@ -165,11 +165,15 @@ uint32_t sentence_bytes_per_second(const Settings& s);
 // The sentences besides HDG go out one a slot (Outputs). At 4800 baud a
 // line carries 48 bytes in HDG's 100 ms, HDG and one more: the slot is one
 // cycle in each HDG period. At 38400 a cycle carries 77 bytes, HDG and the
-// longest other together: every cycle is a slot. validate() holds the
+// longest other together: every cycle is a slot. sentences_fit() holds the
 // sentences due to the slots there are.
-constexpr bool slots_every_cycle(const Settings& s) { return s.baud >= 38400; }
+constexpr bool slots_every_cycle(uint32_t baud) { return baud >= 38400; }
 
 // The first field that is out of range, or kNone.
 SettingsError validate(const Settings& s);
+// Whether the sentence set fits a line at `baud` (validate() asks it of
+// BAUD; a line still open at another speed, until the next start, is asked
+// too): kBandwidth, kSlots or kNone.
+SettingsError sentences_fit(const Settings& s, uint32_t baud);
 
 }  // namespace compass

@@ -22,13 +22,15 @@ struct Outcome {
 };
 
 // A line handled with the protection window open, as after UNLOCK.
-Outcome run(const std::string& line, Settings& s, Variation& v, uint32_t now = 0) {
+// line_baud: the line as it is open; 0 for the settings' own BAUD.
+Outcome run(const std::string& line, Settings& s, Variation& v, uint32_t now = 0, uint32_t line_baud = 0) {
   nmea::SentenceBuilder r;
   ShipSpeed speed;
   Utc utc;
   Protection protection;
   protection.unlock(now);
-  CommandContext c{s, v, speed, utc, protection, false, port::ResetCause::kPowerOn, now, now, {}};
+  CommandContext c{s, v, speed, utc, protection, false, port::ResetCause::kPowerOn, now, now,
+                   line_baud != 0 ? line_baud : s.baud, {}};
   const CommandAction a = handle_line(line.data(), static_cast<uint8_t>(line.size()), c, r);
   return Outcome{a, std::string(r.data(), r.size())};
 }
@@ -125,6 +127,33 @@ TEST(Commands, MoreSentencesThanSlotsAreRefusedAsSlots) {
   const Settings before = s;
   EXPECT_EQ(fields(run(with_checksum("PKMZC,SET,SENT,HDT,200"), s, v).reply), (Fields{"ERR", "SENT", "SLOTS"}));
   EXPECT_TRUE(same(s, before));
+}
+
+// BAUD applies at the next start: until then the line runs at the old
+// speed, and a sentence set must fit it as well as the new one.
+TEST(Commands, ASentenceSetMustFitTheLineAsItIsOpenAndAfterTheNextStart) {
+  Settings s = kDefaultSettings;
+  Variation v;
+  EXPECT_EQ(fields(run(with_checksum("PKMZC,SET,BAUD,38400"), s, v, 0, 4800).reply), (Fields{"OK", "BAUD"}));
+  for (const char* off : {"PKMZC,SET,SENT,HDT,0", "PKMZC,SET,SENT,THS,0", "PKMZC,SET,SENT,ROT,0"}) {
+    EXPECT_EQ(fields(run(with_checksum(off), s, v, 0, 4800).reply), (Fields{"OK", "SENT"})) << off;
+  }
+  const Settings before = s;
+  // XDR every cycle: more bytes than a 4800 line carries (384 a second).
+  EXPECT_EQ(fields(run(with_checksum("PKMZC,SET,SENT,XDR,20"), s, v, 0, 4800).reply),
+            (Fields{"ERR", "SENT", "BANDWIDTH"}));
+  EXPECT_TRUE(same(s, before));
+  // HDG at 5 Hz with HDT, and THS besides: the bytes fit 4800, but its
+  // slots (one after each HDG, 5 a second) do not; 38400's (every cycle) do.
+  EXPECT_EQ(fields(run(with_checksum("PKMZC,SET,SENT,HDG,200"), s, v, 0, 4800).reply), (Fields{"OK", "SENT"}));
+  EXPECT_EQ(fields(run(with_checksum("PKMZC,SET,SENT,HDT,200"), s, v, 0, 4800).reply), (Fields{"OK", "SENT"}));
+  const Settings five_due = s;
+  EXPECT_EQ(fields(run(with_checksum("PKMZC,SET,SENT,THS,1000"), s, v, 0, 4800).reply),
+            (Fields{"ERR", "SENT", "SLOTS"}));
+  EXPECT_TRUE(same(s, five_due));
+  // Once the line is open at 38400 (the next start), it is taken.
+  EXPECT_EQ(fields(run(with_checksum("PKMZC,SET,SENT,THS,1000"), s, v, 0, 38400).reply), (Fields{"OK", "SENT"}));
+  EXPECT_EQ(s.ths_period_ms, 1000);
 }
 
 TEST(Commands, OthersTrafficIsIgnoredSilently) {

@@ -112,9 +112,11 @@ TEST(Bandwidth, ASentenceSetThe4800BaudLineCannotCarryIsRefused) {
 }
 
 // How many of each sentence `cycles` control cycles send, no alarm due.
-std::map<std::string, int> sent_in(const Settings& s, int cycles, std::vector<std::string>* order = nullptr) {
+// line_baud: the line as it is open; 0 for the settings' own BAUD.
+std::map<std::string, int> sent_in(const Settings& s, int cycles, std::vector<std::string>* order = nullptr,
+                                   uint32_t line_baud = 0) {
   Outputs o;
-  o.configure(s);
+  o.configure(s, line_baud != 0 ? line_baud : s.baud);
   AlarmSet alarms;
   ChainOutput out{};
   out.heading_valid = out.tilt_valid = true;
@@ -184,6 +186,12 @@ TEST(Slots, At4800TheSlotIs40msAfterHdgAndAt38400EveryCycle) {
   order.clear();
   sent_in(s, 6, &order);
   EXPECT_EQ(order, (std::vector<std::string>{"HDG XDR ", "XDR ", "XDR ", "XDR ", "XDR ", "HDG XDR "}));
+  // BAUD,38400 set, the line still at 4800 until the next start: its slots
+  // are still 4800's.
+  s.xdr_period_ms = 100;
+  order.clear();
+  sent_in(s, 10, &order, 4800);
+  EXPECT_EQ(order, (std::vector<std::string>{"HDG ", "", "XDR ", "", "", "HDG ", "", "XDR ", "", ""}));
 }
 
 TEST(Slots, MoreDueThanTheSlotsIsRefused) {
@@ -212,7 +220,7 @@ TEST(Rot, IsTheRateOfTurnThroughNorthUnfooledByTheWrap) {
   Settings s = kDefaultSettings;
   s.rot_damping_ds = 1;  // 0.1 s: the wrap is the point here, not the damping
   Outputs o;
-  o.configure(s);
+  o.configure(s, s.baud);
   AlarmSet alarms;
   ChainOutput out{};
   out.heading_valid = true;

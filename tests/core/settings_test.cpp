@@ -1,5 +1,7 @@
 #include "compass/settings.h"
 
+#include "compass/setting_table.h"
+
 #include <gtest/gtest.h>
 
 namespace compass {
@@ -15,6 +17,23 @@ TEST(Settings, DefaultsAreThePapersAndValid) {
   EXPECT_EQ(kDefaultSettings.roll.level_counts, 492);
   EXPECT_EQ(kDefaultSettings.hdg_period_ms, 100);  // 10 Hz
   EXPECT_EQ(kDefaultSettings.dip_cdeg, 5300);
+}
+
+// A SET keeps the bytes it may change in kMaxSpan bytes on the stack, to put
+// them back if refused: every row and selection must fit, and lie inside the
+// settings.
+TEST(Settings, EverySetFitsItsUndo) {
+  uint8_t count = 0;
+  const SettingRow* rows = setting_rows(count);
+  ASSERT_GT(count, 0);
+  for (uint8_t i = 0; i < count; ++i) {
+    const uint8_t n = selector_size(rows[i].selector);
+    for (uint8_t which = 0; which < n; ++which) {
+      const FieldSpan span = field_span(rows[i], which);
+      EXPECT_LE(span.size, kMaxSpan) << rows[i].name << " " << int{which};
+      EXPECT_LE(size_t{span.offset} + span.size, sizeof(Settings)) << rows[i].name << " " << int{which};
+    }
+  }
 }
 
 TEST(Settings, EachOutOfRangeFieldIsNamed) {

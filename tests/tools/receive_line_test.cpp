@@ -90,6 +90,23 @@ TEST(ReceiveLine, ProtectionIsAnsweredAsMsc116Asks) {
   EXPECT_EQ(got, want);
 }
 
+TEST(ReceiveLine, BaudAppliesAtTheNextStartAndTheSentencesMustFitTheLineUntilThen) {
+  // At 4800: BAUD,38400 is taken for the next start; the line is still
+  // 4800, which cannot carry XDR every cycle, so that is refused now.
+  const std::vector<std::string> got = answers({
+      {0, "PKMZC,UNLOCK"},
+      {300, "PKMZC,SET,BAUD,38400"},
+      {600, "PKMZC,SET,SENT,HDT,0"},
+      {900, "PKMZC,SET,SENT,THS,0"},
+      {1200, "PKMZC,SET,SENT,ROT,0"},
+      {1500, "PKMZC,SET,SENT,XDR,20"},
+      {1800, "PKMZC,GET,SENT,XDR"},
+      {2100, "PKMZC,GET,BAUD"},
+  });
+  EXPECT_EQ(got, (std::vector<std::string>{"OK,UNLOCK", "OK,BAUD", "OK,SENT", "OK,SENT", "OK,SENT",
+                                           "ERR,SENT,BANDWIDTH", "SENT,XDR,0", "BAUD,38400"}));
+}
+
 TEST(ReceiveLine, TheWindowIs120SecondsFromTheLastCommandAnsweredOk) {
   const std::vector<std::string> got = answers({
       {1000, "PKMZC,UNLOCK"},
