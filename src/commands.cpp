@@ -355,7 +355,7 @@ COMPASS_NOINLINE CommandAction handle_set(const Sentence& in, CommandContext& c,
 COMPASS_NOINLINE CommandAction handle_protected(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
   const Field cmd = in.field(1);
   const bool has_sub = in.count > 2;
-  const Field sub = has_sub ? in.field(2) : Field{"", 0};
+  const Field sub = in.field(2);  // empty when there is none
   CommandAction action = CommandAction::kNone;
   const char* what = nullptr;
   bool calibration_refuses = false;
@@ -376,9 +376,10 @@ COMPASS_NOINLINE CommandAction handle_protected(const Sentence& in, CommandConte
       action = CommandAction::kCalibrationFinishFit;
       if (in.count > 3) {
         fields = 4;
-        if (in.field(3).is("PAPER")) {
+        const Field method = in.field(3);
+        if (method.is("PAPER")) {
           action = CommandAction::kCalibrationFinishPaper;
-        } else if (!in.field(3).is("FIT")) {
+        } else if (!method.is("FIT")) {
           error_reply(r, "CAL", "UNKNOWN");
           return CommandAction::kNone;
         }

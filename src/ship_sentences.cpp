@@ -48,7 +48,8 @@ ShipSentenceResult read_ship_sentence(const nmea::Sentence& s, uint32_t at_ms, V
   ShipSentenceResult r{};
   const uint8_t n = s.count;
   if (n == 0) return r;
-  if (formatter(s.field(0), "RMC")) {
+  const Field address = s.field(0);
+  if (formatter(address, "RMC")) {
     // 1 UTC, 2 status, 3-6 position, 7 speed kn, 8 course true, 9 date,
     // 10 variation, 11 E/W, 12 mode (2.3), 13 navigational status (4.10).
     if (n < 12 || !s.field(2).is("A") || (n > 12 && mode_refused(s.field(12)))) return r;
@@ -63,20 +64,20 @@ ShipSentenceResult read_ship_sentence(const nmea::Sentence& s, uint32_t at_ms, V
       r.fix = true;
       speed.over_ground(r.gnss.speed_cm_s, at_ms, ShipSpeed::Source::kRmc);
     }
-  } else if (formatter(s.field(0), "VTG")) {
+  } else if (formatter(address, "VTG")) {
     // 1 course true, 2 T, 3 course magnetic, 4 M, 5 speed kn, 6 N, 7 km/h, 8 K, 9 mode.
     if (n < 9 || (n > 9 && mode_refused(s.field(9)))) return r;
     if (parse_ground(s.field(1), s.field(5), at_ms, r.gnss)) {
       r.fix = true;
       speed.over_ground(r.gnss.speed_cm_s, at_ms, ShipSpeed::Source::kVtg);
     }
-  } else if (formatter(s.field(0), "VHW")) {
+  } else if (formatter(address, "VHW")) {
     // 1 heading true, 2 T, 3 heading magnetic, 4 M, 5 speed through water kn, 6 N, 7 km/h, 8 K.
     int32_t kn_x100 = 0;
     if (n >= 7 && parse_fixed(s.field(5), 2, kn_x100, true) && kn_x100 >= 0 && kn_x100 <= 6000) {
       speed.through_water(ShipSpeed::knots_x100_to_cm_s(kn_x100), at_ms);
     }
-  } else if (formatter(s.field(0), "ACK")) {
+  } else if (formatter(address, "ACK")) {
     int32_t id = 0;
     if (n >= 2 && parse_fixed(s.field(1), 0, id) && id > 0 && id < 1000) {
       r.acknowledged = static_cast<uint16_t>(id);
