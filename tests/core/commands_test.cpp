@@ -129,6 +129,31 @@ TEST(Commands, MoreSentencesThanSlotsAreRefusedAsSlots) {
   EXPECT_TRUE(same(s, before));
 }
 
+// CALDATA is written into the settings as it is parsed, and SET puts the
+// bytes back when it is refused: a value that fails after others were
+// written leaves nothing of them.
+TEST(Commands, ARefusedCalibrationLeavesTheOldOneWhole) {
+  Settings s = kDefaultSettings;
+  Variation v;
+  ASSERT_EQ(fields(run(with_checksum("PKMZC,SET,CALDATA,120,-80,65536,0,59578"), s, v).reply),
+            (Fields{"OK", "CALDATA"}));
+  const Settings before = s;
+  const struct {
+    const char* line;
+    Fields error;
+  } cases[] = {
+      {"PKMZC,SET,CALDATA,7,8,65536,0,x", {"ERR", "VALUE", "RANGE"}},          // the last does not parse
+      {"PKMZC,SET,CALDATA,40000,8,65536,0,65536", {"ERR", "CALDATA", "IMPLAUSIBLE"}},  // past 16 bits
+      {"PKMZC,SET,CALDATA,7,8,0,0,0", {"ERR", "CALDATA", "IMPLAUSIBLE"}},       // no gain: the gates
+  };
+  for (const auto& c : cases) {
+    EXPECT_EQ(fields(run(with_checksum(c.line), s, v).reply), c.error) << c.line;
+    EXPECT_TRUE(same(s, before)) << c.line;
+    EXPECT_EQ(s.sensor.offset1, 120) << c.line;
+    EXPECT_EQ(s.sensor.g22_q16, 59578) << c.line;
+  }
+}
+
 // BAUD applies at the next start: until then the line runs at the old
 // speed, and a sentence set must fit it as well as the new one.
 TEST(Commands, ASentenceSetMustFitTheLineAsItIsOpenAndAfterTheNextStart) {
