@@ -73,7 +73,8 @@ const char* settings_field(SettingsError e) {
     case SettingsError::kDeviation: return "DEV";
     case SettingsError::kVariation: return "VAR";
     case SettingsError::kRmcLapse: return "RMCLAPSE";
-    case SettingsError::kSentencePeriod: case SettingsError::kBandwidth: case SettingsError::kSlots:
+    case SettingsError::kHdgPeriod: case SettingsError::kSentencePeriod: case SettingsError::kBandwidth:
+    case SettingsError::kSlots:
       return "SENT";
     case SettingsError::kBaud: return "BAUD";
     case SettingsError::kArm: return "ARM";

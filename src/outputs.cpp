@@ -105,7 +105,7 @@ void Outputs::begin_cycle(const ChainOutput& out, const Settings& s,
   // Slots (settings.h), an alarm first. Where not every cycle is one, HDG
   // goes out in its cycle alone and the slot is the second cycle after it,
   // 40 ms on, while the next HDG is still 60 ms away.
-  slot_open_ = every_cycle_slot_ || s.hdg_period_ms == 0 || cycles_since_hdg_ == 1;
+  slot_open_ = every_cycle_slot_ || cycles_since_hdg_ == 1;  // HDG is never off (validate)
   cycles_since_hdg_ = hdg_due_ ? 0 : static_cast<uint16_t>(cycles_since_hdg_ < 0xFFFF ? cycles_since_hdg_ + 1 : 0xFFFF);
   cursor_ = 0;
   alarm_checked_ = false;

@@ -102,6 +102,10 @@ TEST(Commands, BadInputIsRefusedAndChangesNothing) {
       {with_checksum("PKMZC,SET,MODE,SIDEWAYS"), {"ERR", "MODE", "RANGE"}},
       {with_checksum("PKMZC,SET,SENT,HDM,100"), {"ERR", "SENT", "BANDWIDTH"}},
       {with_checksum("PKMZC,SET,SENT,HDM,110"), {"ERR", "SENT", "RANGE"}},
+      // HDG is the heading itself: it cannot be turned off, and its refusal
+      // names its field like every other's.
+      {with_checksum("PKMZC,SET,SENT,HDG,0"), {"ERR", "SENT", "RANGE"}},
+      {with_checksum("PKMZC,SET,SENT,HDG,110"), {"ERR", "SENT", "RANGE"}},
       {with_checksum("PKMZC,SET,BAUD,9600"), {"ERR", "BAUD", "RANGE"}},
       {with_checksum("PKMZC,SET,WHAT,1"), {"ERR", "NAME", "UNKNOWN"}},
       {with_checksum("PKMZC,CAL,SIDEWAYS"), {"ERR", "CAL", "UNKNOWN"}},
