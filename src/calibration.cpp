@@ -4,6 +4,8 @@
 #include "compass/trig.h"
 
 namespace compass {
+
+constexpr SensorCalibration kUncalibrated = make_uncalibrated();
 namespace {
 
 using conic::kSampleLimit;

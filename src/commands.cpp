@@ -437,17 +437,16 @@ CommandAction handle_line(const char* line, uint8_t length, CommandContext& c,
   const bool ours = length >= 6 && line[0] == '$' && line[1] == 'P' && line[2] == 'K' &&
                     line[3] == 'M' && line[4] == 'Z' && line[5] == 'C';
   Sentence in;
-  switch (nmea::split(line, length, in)) {
-    case nmea::Framing::kOk:
-      break;
-    case nmea::Framing::kChecksumMissing:
-      if (ours) error_reply(reply, "CHECKSUM", "MISSING");
-      return CommandAction::kNone;
-    case nmea::Framing::kChecksumMismatch:
-      if (ours) error_reply(reply, "CHECKSUM", "MISMATCH");
-      return CommandAction::kNone;
-    case nmea::Framing::kNotASentence:
-      return CommandAction::kNone;
+  const nmea::Framing framing = nmea::split(line, length, in);
+  if (framing == nmea::Framing::kNotASentence) return CommandAction::kNone;
+  if (framing != nmea::Framing::kOk) {
+    if (ours) {
+      error_reply(reply, "CHECKSUM",
+                  framing == nmea::Framing::kChecksumMissing
+                      ? "MISSING"
+                      : (framing == nmea::Framing::kChecksumMalformed ? "MALFORMED" : "MISMATCH"));
+    }
+    return CommandAction::kNone;
   }
   if (!ours || !in.field(0).is("PKMZC")) {
     read_ship_sentence(in, c.line_start_ms, c.variation, c.speed, c.utc, c.ship);

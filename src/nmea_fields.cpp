@@ -29,11 +29,11 @@ Framing split(const char* line, uint8_t length, Sentence& out) {
   // Checksum: the XOR between $ and *, as two hex digits; required.
   uint8_t star = 0;
   while (star < length && line[star] != '*') ++star;
-  if (star + 3 != length) return Framing::kChecksumMissing;
+  if (star == length) return Framing::kChecksumMissing;
+  if (star + 3 != length) return Framing::kChecksumMalformed;
   const int hi = hex_value(line[star + 1]), lo = hex_value(line[star + 2]);
-  if (hi < 0 || lo < 0 || checksum(line + 1, line + star) != hi * 16 + lo) {
-    return Framing::kChecksumMismatch;
-  }
+  if (hi < 0 || lo < 0) return Framing::kChecksumMalformed;
+  if (checksum(line + 1, line + star) != hi * 16 + lo) return Framing::kChecksumMismatch;
   uint8_t start = 1;
   for (uint8_t i = 1; i <= star; ++i) {
     if (i == star || line[i] == ',') {

@@ -26,6 +26,8 @@ COMPASS_NOINLINE uint32_t rate_x1000(uint8_t length, uint16_t period) {
 
 }  // namespace
 
+constexpr Settings kDefaultSettings = make_default_settings();
+
 SettingsError validate(const Settings& s) {
   if (s.mode != HeadingMode::kRaw && s.mode != HeadingMode::kPaper &&
       s.mode != HeadingMode::kVector) {

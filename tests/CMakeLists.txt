@@ -69,7 +69,7 @@ function(compass_proxy_image stream replay_args table_options part csv_name)
       $<TARGET_FILE:avr-run> $<TARGET_FILE:compass-replay>
       ${COMPASS_PROXY_BUILD_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/data ${stream} "${replay_args}" ${part} ${csv_name})
   set_tests_properties(AvrProxy.MatchesHostByteForByte.${stream} PROPERTIES TIMEOUT 300
-    FIXTURES_REQUIRED avr_proxy_images)
+    FIXTURES_REQUIRED avr_proxy_images LABELS avr-proxy)
 endfunction()
 compass_for_each_proxy_image()
 add_test(NAME AvrProxy.NoFloatNoHeap
@@ -172,3 +172,55 @@ set_tests_properties(SignalK.ParserReadsTheSentences PROPERTIES TIMEOUT 300)
 add_test(NAME Fuzz.ShortPass COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20)
 set_tests_properties(Fuzz.ShortPass PROPERTIES TIMEOUT 600
   ENVIRONMENT "FUZZ_OUT=${CMAKE_BINARY_DIR}/fuzz")
+
+# compass-replay on an hour's recording, by the optimised build (the bench
+# preset, built by the fixture): memory flat (peak RSS < 64 MB), output
+# streamed to a pipe as it is sent, and a --rx line after the end named.
+add_test(NAME Replay.BenchBuild
+  COMMAND sh -c "cmake --preset bench >/dev/null && cmake --build --preset bench --target compass-replay"
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(Replay.BenchBuild PROPERTIES FIXTURES_SETUP bench_replay TIMEOUT 900)
+add_test(NAME Replay.LongStreamFlatMemory
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/long_replay_test.py
+          ${CMAKE_SOURCE_DIR}/build/bench/bin/compass-replay ${CMAKE_BINARY_DIR}/long_replay)
+set_tests_properties(Replay.LongStreamFlatMemory PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED bench_replay)
+
+# README's table of error replies against every error_reply() in the sources.
+add_test(NAME Docs.ErrorReplies
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/error_list_test.py ${CMAKE_SOURCE_DIR})
+# The simulator kit (README "Commissioning on the desk"): the same on the
+# kit's 400-degree swing with its RMC on compass-live's --rx, DEV and the
+# card kept through the power cycle.
+add_test(NAME Live.CommissioningWithTheKitSwing
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/live/commissioning_blank_test.py $<TARGET_FILE:compass-live>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/commissioning_kit.csv
+          --rx ${CMAKE_CURRENT_SOURCE_DIR}/data/commissioning_kit.rx.csv --swing-end 101.5)
+set_tests_properties(Live.CommissioningWithTheKitSwing PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# README's chart of where MSC.116 4.3.2.3 holds at sea (sea_grid.py): the
+# grid run again on this build must give README's chart.
+add_test(NAME Evaluation.SeaGrid
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/eval/sea_grid.py --check --jobs 2 --out ${CMAKE_BINARY_DIR}/eval/grid)
+set_tests_properties(Evaluation.SeaGrid PROPERTIES TIMEOUT 1500
+  ENVIRONMENT "COMPASS_REPLAY=$<TARGET_FILE:compass-replay>")
+# README's status table must be what README's other tables give (tools/status.py).
+add_test(NAME Docs.StatusTable COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/status.py --check)
+
+# Labels for the quick run (tools/test-all.sh --quick leaves these out):
+# long, the evaluation suites and the real-time commissionings; fuzz; the
+# AVR proxy's builds and what runs on them; xc16, the measurements through
+# XC16's code generator.
+set_tests_properties(Evaluation.VectorModeTargets Evaluation.SeaGrid Commissioning.GnssSwing Installation.CheckFindsTheArmHeight
+  Live.CommissioningOnABlankUnit Live.CommissioningWithTheKitSwing Replay.BenchBuild Replay.LongStreamFlatMemory
+  PROPERTIES LABELS long)
+set_tests_properties(Fuzz.ShortPass PROPERTIES LABELS fuzz)
+set_tests_properties(AvrProxy.Build AvrProxy.NoFloatNoHeap Budget.DspicRam Budget.Cpu PROPERTIES LABELS avr-proxy)
+set_tests_properties(Budget.Table PROPERTIES LABELS "avr-proxy;xc16")
+set_tests_properties(Budget.Flash.free Budget.Flash.pro PROPERTIES LABELS xc16)
+
+# tools/compass-tool against compass-live's pty: its errors, a guided
+# calibration on the simulator kit's swing (as compass-replay's), info.
+add_test(NAME Tool.CompassToolOnCompassLive
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/compass_tool_test.py $<TARGET_FILE:compass-live>
+          $<TARGET_FILE:compass-replay> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(Tool.CompassToolOnCompassLive PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE LABELS long)

@@ -10,11 +10,13 @@ packages=(
   simavr libsimavr-dev            # runs the AVR proxy build
   valgrind                        # callgrind counts for the budgets
   gpsd gpsd-clients socat         # the real-client test
+  picocom                         # a terminal for the serial line (README: commissioning)
   clang libclang-rt-14-dev        # libFuzzer
   llvm                            # llvm-readelf, llvm-nm, llvm-objdump: the dsPIC RAM, stack and flash estimates
   lld                             # links the MSP430 image for the dsPIC flash estimate
   libllvm19                       # llvm-cbe in the XC16 archive: the dsPIC flash measurement
   python3-matplotlib              # tools/eval/run.sh's plots
+  python3-serial                  # tools/compass-tool: the serial line
 )
 
 SUDO=""

@@ -34,7 +34,7 @@ constexpr compass::port::ResetCause reset_cause(uint16_t rcon) {
 template <class Bus>
 struct Board {
   using Clock = Tick<Bus>;
-  using I2c = I2cMaster<Bus>;
+  using I2c = I2cMaster<Bus, Clock>;
   using Frontend = Cmps03<I2c>;
   using Pendulum = AdcSampler<Bus>;
   using Serial = Uart1<Bus, Clock>;

@@ -5,6 +5,12 @@
 // one control cycle and never hangs the loop. The CMPS03 stretches SCL
 // while it works; the master's clock waits for SCL, so stretching only
 // lengthens an event, and the budget allows for it.
+//
+// SCL held low for good (a slave stretching for ever, a short) is found
+// before a transaction starts, by waiting at most kSclWaitMs for it to
+// rise, and reported as a stuck bus; while it stays stuck the bus is tried
+// again once every kStuckRetryMs, and every other read fails at once, so a
+// stuck bus costs one wait a second, not one a control cycle.
 #pragma once
 
 #include <stdint.h>
@@ -12,19 +18,23 @@
 #include "bus.h"
 #include "clock_config.h"
 #include "compass/port/frontend.h"
+#include "tick.h"
 
 namespace dspic {
 
-template <class Bus>
+template <class Bus, class Clock = Tick<Bus>>
 class I2cMaster {
  public:
   // A byte is 9 bit times, 90 us at 100 kHz; the module may stretch it.
   static constexpr uint32_t kEventBudgetUs = 2000;
   static constexpr uint32_t kEventPolls = polls_for_us(kEventBudgetUs, kFcy);
   static constexpr uint8_t kRecoveryClocks = 9;
+  static constexpr uint16_t kSclWaitMs = 2;
+  static constexpr uint16_t kStuckRetryMs = 1000;
 
   static void init() {
     recoveries_ = 0;
+    scl_stuck_ = false;
     Bus::write(sfr::I2CCON, 0);
     Bus::write(sfr::I2CBRG, kI2cBrg);
     // Both pins idle as inputs, with the latches low: recovery drives a pin
@@ -43,6 +53,15 @@ class I2cMaster {
   // held low, recovered.
   static compass::port::I2cError read_registers(uint8_t address7, uint8_t first,
                                       uint8_t* out, uint8_t count) {
+    const uint16_t now = Clock::now_ms_low();
+    if (scl_stuck_ && static_cast<uint16_t>(now - stuck_since_ms_) < kStuckRetryMs) {
+      return compass::port::I2cError::kBusStuck;
+    }
+    scl_stuck_ = !scl_rises(now);
+    if (scl_stuck_) {
+      stuck_since_ms_ = now;
+      return compass::port::I2cError::kBusStuck;
+    }
     compass::port::I2cError e = transaction(address7, first, out, count);
     if (e != compass::port::I2cError::kNone) e = clean_up(e);
     return e;
@@ -76,6 +95,16 @@ class I2cMaster {
   static uint16_t recoveries() { return recoveries_; }
 
  private:
+  // Whether SCL is high, or rises within kSclWaitMs of `start` (timed by
+  // the tick; the poll cap only ends the loop if the tick stopped).
+  static bool scl_rises(uint16_t start) {
+    for (uint32_t i = 0; i < kEventPolls; ++i) {
+      if (is_set<Bus>(flag::SCL_PIN)) return true;
+      if (static_cast<uint16_t>(Clock::now_ms_low() - start) >= kSclWaitMs) break;
+    }
+    return false;
+  }
+
   static compass::port::I2cError transaction(uint8_t address7, uint8_t first, uint8_t* out,
                                    uint8_t count) {
     compass::port::I2cError e = start(flag::SEN);
@@ -169,9 +198,15 @@ class I2cMaster {
   static void half_bit() { delay_polls<Bus>(polls_for_us(5, kFcy)); }
 
   static uint16_t recoveries_;
+  static bool scl_stuck_;
+  static uint16_t stuck_since_ms_;
 };
 
-template <class Bus>
-uint16_t I2cMaster<Bus>::recoveries_ = 0;
+template <class Bus, class Clock>
+uint16_t I2cMaster<Bus, Clock>::recoveries_ = 0;
+template <class Bus, class Clock>
+bool I2cMaster<Bus, Clock>::scl_stuck_ = false;
+template <class Bus, class Clock>
+uint16_t I2cMaster<Bus, Clock>::stuck_since_ms_ = 0;
 
 }  // namespace dspic

@@ -235,6 +235,7 @@ constexpr Flag<sfr::TRISF, bit::RF3_SCL> SCL_TRIS{};
 constexpr Flag<sfr::LATF, bit::RF2_SDA> SDA_LAT{};
 constexpr Flag<sfr::LATF, bit::RF3_SCL> SCL_LAT{};
 constexpr Flag<sfr::PORTF, bit::RF2_SDA> SDA_PIN{};
+constexpr Flag<sfr::PORTF, bit::RF3_SCL> SCL_PIN{};
 // UART1 status.
 constexpr Flag<sfr::U1STA, bit::UTXBF> UTXBF{};
 constexpr Flag<sfr::U1STA, bit::TRMT> TRMT{};

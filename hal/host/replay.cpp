@@ -2,6 +2,8 @@
 #include <cstdlib>
 #include "replay.h"
 
+#include <stdexcept>
+
 #include "clock_config.h"
 #include "dspic_model/mcu_model.h"
 #include "dspic_model/target_api.h"
@@ -19,10 +21,46 @@ double tenths_deg(int16_t tenths) { return tenths / 10.0; }
 
 }  // namespace
 
+StreamPlayer::StreamPlayer(RowSource& source) : source_(source) {
+  if (!read_one()) throw StreamError("stream", 0, 0, "stream has no rows");
+  first_ms_ = window_.front().t_ms;
+}
+
+bool StreamPlayer::read_one() {
+  if (ended_) return false;
+  StreamRow r;
+  if (!source_.next(r)) {
+    ended_ = true;
+    return false;
+  }
+  window_.push_back(r);
+  return true;
+}
+
+bool StreamPlayer::has_row_after(uint32_t t_ms) {
+  while (window_.back().t_ms <= t_ms) {
+    if (!read_one()) return false;
+  }
+  return true;
+}
+
+const StreamRow& StreamPlayer::at_ms(uint32_t t) {
+  (void)has_row_after(t);  // the row in force is known once a later one is read
+  // Forget rows that no query within kKeepMs of this one can be answered by.
+  while (window_.size() > 2 && hint_ > 0 && t >= kKeepMs && window_[1].t_ms <= t - kKeepMs) {
+    window_.pop_front();
+    --hint_;
+  }
+  if (t < window_.front().t_ms && window_.front().t_ms != first_ms_) {
+    throw std::logic_error("StreamPlayer: a query earlier than the rows kept");
+  }
+  if (window_[hint_].t_ms > t) hint_ = 0;
+  while (hint_ + 1 < window_.size() && window_[hint_ + 1].t_ms <= t) ++hint_;
+  return window_[hint_];
+}
+
 const StreamRow& StreamPlayer::at_cycle(uint64_t cycle) {
-  const auto t = static_cast<uint32_t>(rows_.front().t_ms + cycle * 1000u / dspic::kFcy);
-  hint_ = row_at(rows_, t, hint_);
-  return rows_[hint_];
+  return at_ms(static_cast<uint32_t>(first_ms_ + cycle * 1000u / dspic::kFcy));
 }
 
 void StreamPlayer::attach(Mcu& mcu) {
@@ -62,8 +100,33 @@ bool power_up_with_saved_settings(const compass::Settings& settings) {
   return true;
 }
 
+namespace {
+
+class Collector : public ReplaySink {
+ public:
+  explicit Collector(ReplayResult& r) : r_(r) {}
+  void uart(const std::string& bytes) override { r_.uart += bytes; }
+  void trace(const TraceRow& row) override { r_.trace.push_back(row); }
+
+ private:
+  ReplayResult& r_;
+};
+
+}  // namespace
+
 ReplayResult replay(const std::vector<StreamRow>& rows, const compass::Settings& settings,
                     const ReplayOptions& options) {
+  VectorRows source(rows);
+  ReplayResult collected;
+  Collector sink(collected);
+  ReplayResult result = replay(source, settings, options, sink);
+  result.uart = std::move(collected.uart);
+  result.trace = std::move(collected.trace);
+  return result;
+}
+
+ReplayResult replay(RowSource& rows, const compass::Settings& settings, const ReplayOptions& options,
+                    ReplaySink& sink) {
   Mcu& mcu = Mcu::instance();
   // The replay's settings are the EEPROM's saved copy, and the part starts
   // as main.cpp starts it (Board::start): it boots from them.
@@ -71,12 +134,13 @@ ReplayResult replay(const std::vector<StreamRow>& rows, const compass::Settings&
     std::fprintf(stderr, "compass-replay: the model's EEPROM refused the settings\n");
     std::exit(1);
   }
-  const uint32_t t0 = rows.front().t_ms;
   StreamPlayer player(rows);
+  const uint32_t t0 = player.first_ms();
   player.attach(mcu);
   target::restart_after_reset();
   inject_rx(mcu, options.rx, t0);
   ReplayResult result;
+  std::string sent;
   bool finish_asked = false;
   // The firmware's clock starts again at a reset; the trace keeps the
   // stream's time by adding where the world's clock stood then.
@@ -84,8 +148,7 @@ ReplayResult replay(const std::vector<StreamRow>& rows, const compass::Settings&
   if (options.calibrate_first_ms > 0) target::start_calibration();
   // Every cycle due before the stream's last row (which holds for no time)
   // runs, and no other. The AVR proxy stops by the same rule.
-  const uint32_t span_ms = rows.back().t_ms - t0;
-  while (clock_offset_ms + target::next_cycle_ms() < span_ms) {
+  while (player.has_row_after(t0 + clock_offset_ms + target::next_cycle_ms())) {
     const uint32_t before = target::hdg_count();
     target::loop_once();
     if (mcu.reset_requested()) {
@@ -113,19 +176,28 @@ ReplayResult replay(const std::vector<StreamRow>& rows, const compass::Settings&
       const compass::Outputs& out = target::outputs();
       const StreamRow& truth = player.at_cycle(mcu.now());
       // Stamped with the firmware's own time of the cycle that built it.
-      result.trace.push_back(TraceRow{
+      sink.trace(TraceRow{
           t0 + clock_offset_ms + target::last_cycle_ms(), out.sensor().value / 10.0, o.pitch_cdeg / 100.0,
           o.roll_cdeg / 100.0, out.sensor().valid, o.tilt_valid, out.magnetic().valid,
           tenths_deg(out.magnetic().value), out.true_heading().valid,
-          tenths_deg(out.true_heading().value), &truth});
+          tenths_deg(out.true_heading().value), truth});
     }
     mcu.advance_to(mcu.now() + kIdleCyclesPerPass);
+    mcu.take_uart_wire(sent);
+    if (!sent.empty()) {
+      sink.uart(sent);
+      sent.clear();
+    }
   }
   const uint64_t drain_end = mcu.now() + mcu.ms_to_cycles(kDrainMs);
   while ((target::serial_tx_pending() != 0 || !mcu.uart_idle()) && mcu.now() < drain_end) {
     mcu.advance_to(mcu.now() + kIdleCyclesPerPass);
   }
-  for (const Mcu::WireByte& b : mcu.uart_wire()) result.uart.push_back(static_cast<char>(b.value));
+  mcu.take_uart_wire(sent);
+  if (!sent.empty()) sink.uart(sent);
+  for (const RxLine& line : options.rx) {
+    if (line.t_ms >= player.last_read_ms()) ++result.rx_lines_after_end;
+  }
   result.sentences_dropped = target::counters().sentences_dropped;
   result.frontend_errors = target::counters().frontend_errors;
   result.watchdog_timeouts = mcu.watchdog_timeouts();

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -21,16 +22,31 @@ class Mcu;
 
 // Plays a stream into the register model: the stream's first row is
 // cycle 0, and the ADC's analog inputs and the CMPS03 slave answer from the
-// row in force. Must outlive the simulation it is attached to.
+// row in force, held at the last row after the end. Rows are read from the
+// source as time reaches them, and only those of the last kKeepMs are kept:
+// memory stays flat however long the stream. Must outlive the simulation
+// it is attached to.
 class StreamPlayer {
  public:
-  explicit StreamPlayer(const std::vector<StreamRow>& rows) : rows_(rows) {}
+  static constexpr uint32_t kKeepMs = 1000;  // how far back a query may look
+  explicit StreamPlayer(RowSource& source);
   void attach(Mcu& mcu);
   const StreamRow& at_cycle(uint64_t cycle);
-  uint32_t first_ms() const { return rows_.front().t_ms; }
+  const StreamRow& at_ms(uint32_t t_ms);
+  uint32_t first_ms() const { return first_ms_; }
+  // Whether the stream has a row later than t_ms (reading ahead to know).
+  bool has_row_after(uint32_t t_ms);
+  // The latest row read: the stream's last once has_row_after() said no.
+  uint32_t last_read_ms() const { return window_.back().t_ms; }
+  size_t rows_kept() const { return window_.size(); }
 
  private:
-  const std::vector<StreamRow>& rows_;
+  bool read_one();
+
+  RowSource& source_;
+  std::deque<StreamRow> window_;
+  bool ended_ = false;
+  uint32_t first_ms_ = 0;
   size_t hint_ = 0;
 };
 
@@ -50,12 +66,21 @@ struct TraceRow {
   double magnetic_deg;  // what HDM sends: aligned, with deviation
   bool true_valid;
   double true_deg;      // what HDT sends: magnetic with variation
-  const StreamRow* truth;  // the stream row in force
+  StreamRow truth;      // the stream row in force
+};
+
+// Where a replay puts what it produces, as it produces it.
+class ReplaySink {
+ public:
+  virtual ~ReplaySink() = default;
+  virtual void uart(const std::string& bytes) = 0;  // the bytes sent since the last call
+  virtual void trace(const TraceRow& row) = 0;      // one for each HDG cycle
 };
 
 struct ReplayResult {
-  std::string uart;  // every byte, in order
-  std::vector<TraceRow> trace;
+  std::string uart;  // every byte, in order (empty when a sink took them)
+  std::vector<TraceRow> trace;  // (empty when a sink took them)
+  uint32_t rx_lines_after_end = 0;  // --rx lines timed at or after the stream's last row: never sent
   uint32_t sentences_dropped = 0;
   uint32_t frontend_errors = 0;
   // Faults of the port itself, all zero in a healthy run.
@@ -81,6 +106,12 @@ struct ReplayOptions {
 // refused them.
 bool power_up_with_saved_settings(const compass::Settings& settings);
 
+// A replay whose output goes to `sink` as it is made: memory stays flat
+// with the stream's length.
+ReplayResult replay(RowSource& rows, const compass::Settings& settings, const ReplayOptions& options,
+                    ReplaySink& sink);
+
+// A replay collected in memory, for tests.
 ReplayResult replay(const std::vector<StreamRow>& rows, const compass::Settings& settings,
                     const ReplayOptions& options = ReplayOptions{});
 

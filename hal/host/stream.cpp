@@ -105,50 +105,51 @@ StreamError::StreamError(const std::string& file, size_t line, size_t column,
       line_(line),
       column_(column) {}
 
-std::vector<StreamRow> parse_stream(std::istream& in,
-                                    const std::string& name) {
+StreamReader::StreamReader(std::istream& in, const std::string& name) : in_(in), name_(name) {
   std::string line;
-  size_t line_no = 0;
   bool have_header = false;
-  while (!have_header && std::getline(in, line)) {
-    ++line_no;
+  while (!have_header && std::getline(in_, line)) {
+    ++line_no_;
+    // A byte-order mark, as spreadsheet programs write, is not a column's name.
+    if (line_no_ == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
     have_header = split_csv_line(line) != std::vector<std::string>{""};
   }
-  if (!have_header) throw StreamError(name, line_no, 1, "no header line");
+  if (!have_header) throw StreamError(name_, line_no_, 1, "no header line");
   const auto header = split_csv_line(line);
-  const size_t header_cells = header.size();
-  std::map<std::string, size_t> index;
+  header_cells_ = header.size();
   for (size_t i = 0; i < header.size(); ++i) {
-    if (!index.emplace(header[i], i).second) {
-      throw StreamError(name, line_no, i + 1,
+    if (!index_.emplace(header[i], i).second) {
+      throw StreamError(name_, line_no_, i + 1,
                         "column '" + header[i] + "' appears twice");
     }
   }
   for (const Column& c : kColumns) {
-    if (c.required && index.find(c.name) == index.end()) {
-      throw StreamError(name, line_no, 1,
+    if (c.required && index_.find(c.name) == index_.end()) {
+      throw StreamError(name_, line_no_, 1,
                         std::string("missing required column ") + c.name);
     }
   }
+}
 
-  std::vector<StreamRow> rows;
-  while (std::getline(in, line)) {
-    ++line_no;
+bool StreamReader::next(StreamRow& out) {
+  std::string line;
+  while (std::getline(in_, line)) {
+    ++line_no_;
     const auto cells = split_csv_line(line);
     if (cells == std::vector<std::string>{""}) continue;  // blank line
-    if (cells.size() != header_cells) {
-      throw StreamError(name, line_no, std::min(cells.size(), header_cells) + 1,
+    if (cells.size() != header_cells_) {
+      throw StreamError(name_, line_no_, std::min(cells.size(), header_cells_) + 1,
                         "row has " + std::to_string(cells.size()) +
                             " cells, header has " +
-                            std::to_string(header_cells));
+                            std::to_string(header_cells_));
     }
-    const RowParser p(name, line_no, cells, index);
+    const RowParser p(name_, line_no_, cells, index_);
     StreamRow r;
     r.t_ms = static_cast<uint32_t>(p.integer("t_ms", 0, 0xFFFFFFFFLL));
-    if (!rows.empty() && r.t_ms <= rows.back().t_ms) {
+    if (rows_read_ != 0 && r.t_ms <= last_t_ms_) {
       p.fail("t_ms", "time " + std::to_string(r.t_ms) +
                          " does not come after the previous row's " +
-                         std::to_string(rows.back().t_ms));
+                         std::to_string(last_t_ms_));
     }
     const bool silent =
         p.empty("cmps_bearing") || p.empty("cmps_s1") || p.empty("cmps_s2");
@@ -163,11 +164,21 @@ std::vector<StreamRow> parse_stream(std::istream& in,
     r.true_heading = p.optional_real("true_heading");
     r.true_pitch = p.optional_real("true_pitch");
     r.true_roll = p.optional_real("true_roll");
-    rows.push_back(r);
+    last_t_ms_ = r.t_ms;
+    ++rows_read_;
+    out = r;
+    return true;
   }
-  if (rows.empty()) {
-    throw StreamError(name, line_no, 1, "stream has no rows");
-  }
+  if (rows_read_ == 0) throw StreamError(name_, line_no_, 1, "stream has no rows");
+  return false;
+}
+
+std::vector<StreamRow> parse_stream(std::istream& in,
+                                    const std::string& name) {
+  StreamReader reader(in, name);
+  std::vector<StreamRow> rows;
+  StreamRow r;
+  while (reader.next(r)) rows.push_back(r);
   return rows;
 }
 

@@ -3,12 +3,13 @@
 // The header names the columns, in any order; unknown columns are ignored.
 // Required: t_ms, cmps_bearing, cmps_s1, cmps_s2, pot_x, pot_y.
 // Optional truth: true_heading, true_pitch, true_roll (degrees).
-// A row holds from its t_ms until the next row's. An empty cmps_* cell means
+// A row holds from its t_ms until the next row's; times increase strictly. An empty cmps_* cell means
 // the module does not answer at that time.
 #pragma once
 
 #include <cstdint>
 #include <istream>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -40,6 +41,47 @@ class StreamError : public std::runtime_error {
  private:
   size_t line_;
   size_t column_;
+};
+
+// Rows one at a time, in order, so that a replay's memory does not grow
+// with the stream's length. The header is read and checked on construction
+// (a UTF-8 byte-order mark before it is skipped); `name` is used in error
+// messages. Throws StreamError.
+class RowSource {
+ public:
+  virtual ~RowSource() = default;
+  virtual bool next(StreamRow& row) = 0;  // false after the last row
+};
+
+class StreamReader : public RowSource {
+ public:
+  StreamReader(std::istream& in, const std::string& name);
+  bool next(StreamRow& row) override;
+  size_t rows_read() const { return rows_read_; }
+
+ private:
+  std::istream& in_;
+  std::string name_;
+  size_t line_no_ = 0;
+  size_t header_cells_ = 0;
+  std::map<std::string, size_t> index_;
+  size_t rows_read_ = 0;
+  uint32_t last_t_ms_ = 0;
+};
+
+// Rows held in memory, as a RowSource.
+class VectorRows : public RowSource {
+ public:
+  explicit VectorRows(const std::vector<StreamRow>& rows) : rows_(rows) {}
+  bool next(StreamRow& row) override {
+    if (i_ == rows_.size()) return false;
+    row = rows_[i_++];
+    return true;
+  }
+
+ private:
+  const std::vector<StreamRow>& rows_;
+  size_t i_ = 0;
 };
 
 // Parses a whole stream; `name` is used in error messages.

@@ -18,7 +18,9 @@ struct Field {
 enum class Framing : uint8_t {
   kOk = 0,
   kNotASentence,      // too short, or no '$' / '!'
-  kChecksumMissing,
+  // In this order: commands.cpp names them by it.
+  kChecksumMissing,    // no '*'
+  kChecksumMalformed,  // a '*' not followed by exactly two hex digits at the end
   kChecksumMismatch,
 };
 

@@ -19,7 +19,9 @@ struct SensorCalibration {
 
 constexpr int32_t kCalibratedField = 8192;
 constexpr int32_t kGainOne = int32_t{1} << 16;
-constexpr SensorCalibration kUncalibrated{0, 0, kGainOne, 0, kGainOne, 0};
+constexpr SensorCalibration make_uncalibrated() { return SensorCalibration{0, 0, kGainOne, 0, kGainOne, 0}; }
+// Defined once (calibration.cpp), so that flash holds one copy, not one a file.
+extern const SensorCalibration kUncalibrated;
 
 // Plausibility gates, after ArduPilot's CompassCalibrator: what a real
 // KMZ51 module on a ship can give. The module's signals span +/-2^15, so

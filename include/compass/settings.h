@@ -87,7 +87,7 @@ constexpr uint16_t kMaxRotDampingDs = 600;   // ... 60 s
 // pendulum's own are measured (README, "Commissioning").
 constexpr Settings make_default_settings() {
   Settings s{};
-  s.sensor = kUncalibrated;
+  s.sensor = make_uncalibrated();
   s.align_tenths = 0;
   for (uint8_t i = 0; i < kDeviationPoints; ++i) s.deviation_tenths[i] = 0;
   s.pitch = kPaperPotCalibration;
@@ -120,7 +120,9 @@ constexpr Settings make_default_settings() {
 // The factory default is vector mode: the evaluation (README) shows it
 // beating paper mode on every scenario. It needs a calibration swing; until
 // one is done it assumes the unit is level for the field's strength.
-constexpr Settings kDefaultSettings = make_default_settings();
+// Defined once (settings.cpp): a constexpr variable here would put a copy
+// in the flash of every file that uses it.
+extern const Settings kDefaultSettings;
 
 // Park & Lee's own configuration: paper mode with its filters.
 constexpr Settings make_paper_settings() {

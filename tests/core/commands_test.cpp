@@ -88,6 +88,10 @@ TEST(Commands, BadInputIsRefusedAndChangesNothing) {
   const Case cases[] = {
       {"$PKMZC,SET,DIP,60*00", {"ERR", "CHECKSUM", "MISMATCH"}},
       {"$PKMZC,SET,DIP,60", {"ERR", "CHECKSUM", "MISSING"}},
+      // A checksum is there, but the line goes on after it, or it is not two hex digits.
+      {"$PKMZC,GET,DIP*44 junk", {"ERR", "CHECKSUM", "MALFORMED"}},
+      {"$PKMZC,GET,DIP*4", {"ERR", "CHECKSUM", "MALFORMED"}},
+      {"$PKMZC,GET,DIP*4G", {"ERR", "CHECKSUM", "MALFORMED"}},
       {with_checksum("PKMZC,FROB"), {"ERR", "COMMAND", "UNKNOWN"}},
       {with_checksum("PKMZC"), {"ERR", "COMMAND", "MISSING"}},
       {with_checksum("PKMZC,SET,DIP"), {"ERR", "VALUE", "MISSING"}},

@@ -3,15 +3,22 @@
 a new unit locks up after its first calibration).
 
     commissioning_blank_test.py COMPASS_LIVE tests/data/commissioning_blank.csv
+    commissioning_blank_test.py COMPASS_LIVE tests/data/commissioning_kit.csv \
+        --rx tests/data/commissioning_kit.rx.csv --swing-end 101.5
 
 A blank EEPROM file stands for the part as it leaves the factory. Through
 compass-live's pseudo-terminal, in real time: UNLOCK, CAL,START, the
-stream's 388-degree swing (48 s at 8 deg/s), CAL,FINISH, ARM, PEND, SAVE.
+stream's swing (commissioning_blank: 388 degrees, 48 s at 8 deg/s),
+CAL,FINISH, ARM, PEND, SAVE. With --rx (the simulator kit: a 400-degree
+swing at 4 deg/s and 5 kn, and the GNSS's RMC every second on the receive
+line) the finish must also answer DEV,OK with 18 sectors, and ALIGN and the
+card come back after the power cycle.
 Every command must be answered within kAnswerS, and while the settings
 are unsaved no alarm's ALR may go out more than once a second. A second
 run on the same EEPROM file (a power cycle) must have every setting back.
 Stdlib only.
 """
+import argparse
 import os
 import re
 import sys
@@ -35,19 +42,31 @@ def alr_per_second(text, window_s):
 
 
 def main():
-    binary, stream = sys.argv[1], sys.argv[2]
+    ap = argparse.ArgumentParser()
+    ap.add_argument("binary")
+    ap.add_argument("stream")
+    ap.add_argument("--rx", help="the receive line's script (the kit's RMC)")
+    ap.add_argument("--swing-end", type=float, default=SWING_END_S, help="s after the start to send FINISH")
+    args = ap.parse_args()
+    binary, stream = args.binary, args.stream
+    extra = ("--rx", args.rx) if args.rx else ()
     with tempfile.TemporaryDirectory() as d:
         eeprom = os.path.join(d, "eeprom.bin")  # absent: compass-live starts from an erased part
-        live = Live(binary, stream, eeprom, seconds=0)
+        live = Live(binary, stream, eeprom, seconds=0, extra=extra)
         t0 = time.time()
         try:
             expect(live.ask("PKMZC,UNLOCK", "PKMZC,CAL,START", timeout=ANSWER_S), ["OK,UNLOCK", "OK,CAL"],
                    "UNLOCK and CAL,START on a blank unit")
-            live.drain(SWING_END_S - (time.time() - t0))
+            live.drain(args.swing_end - (time.time() - t0))
             finish = live.ask("PKMZC,CAL,FINISH", timeout=ANSWER_S)
-            if not finish or not finish[0].startswith("CAL,OK,"):
+            if not finish or not finish[0].startswith("CAL,OK,18,"):
                 raise SystemExit(f"FAIL: CAL,FINISH answered {finish}")
             print(f"ok: the swing's finish: {finish[0]}")
+            if args.rx:
+                dev = live.answers(1, timeout=ANSWER_S)
+                if not dev or not dev[0].startswith("DEV,OK,"):
+                    raise SystemExit(f"FAIL: the GNSS swing's deviation answered {dev}")
+                print(f"ok: the GNSS-referenced deviation: {dev[0]}")
             # The flood the issue saw: ALR at every cycle, no answer again.
             text = live.drain(3.0)
             rate, counts = alr_per_second(text, 3.0)
@@ -61,12 +80,17 @@ def main():
             time.sleep(1.0)
             expect(live.ask("PKMZC,GET,CAL", timeout=ANSWER_S), ["CAL,CALIBRATED"], "calibrated before the restart")
             calibration = live.ask("PKMZC,GET,CALDATA", timeout=ANSWER_S)
+            card_gets = ["PKMZC,GET,ALIGN"] + [f"PKMZC,GET,DEV,{i}" for i in range(0, 36, 9)]
+            card = live.ask(*card_gets, timeout=ANSWER_S) if args.rx else []
         finally:
             live.close()
-        live = Live(binary, stream, eeprom)  # a power cycle: the EEPROM file kept
+        live = Live(binary, stream, eeprom, extra=extra)  # a power cycle: the EEPROM file kept
         try:
             gets = [f"PKMZC,GET,{n}" for n, _ in SETTINGS] + ["PKMZC,GET,CAL", "PKMZC,GET,CALDATA"]
             want = [f"{n},{v}" for n, v in SETTINGS] + ["CAL,CALIBRATED"] + calibration
+            if args.rx:
+                gets += card_gets
+                want += card
             expect(live.ask(*gets, timeout=ANSWER_S), want, "every setting back after a power cycle")
         finally:
             live.close()

@@ -8,7 +8,7 @@ through that terminal: six GETs written at once are all answered, in order;
 UNLOCK, SET,ALIGN, SAVE and REBOOT restart the firmware as a software reset
 (GET,RESET answers SWR) with the alignment kept; a second run on the same
 EEPROM file (a power cycle) still has it, and reads POR; --mode bogus is an
-error. Stdlib only.
+error; --help prints the usage and exits 0. Stdlib only.
 """
 import os
 import select
@@ -31,8 +31,8 @@ def line(body):
 
 
 class Live:
-    def __init__(self, binary, stream, eeprom, seconds=60):
-        self.p = subprocess.Popen([binary, "--pty", "--seconds", str(seconds), "--eeprom", eeprom, stream],
+    def __init__(self, binary, stream, eeprom, seconds=60, extra=()):
+        self.p = subprocess.Popen([binary, "--pty", "--seconds", str(seconds), "--eeprom", eeprom, *extra, stream],
                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         first = self.p.stdout.readline()
         if not first.startswith("compass-live: pty "):
@@ -90,6 +90,10 @@ def main():
     if bogus.returncode != 2 or "bogus" not in bogus.stderr:
         raise SystemExit(f"FAIL: --mode bogus exited {bogus.returncode}: {bogus.stderr}")
     print("ok: --mode bogus is an error: " + bogus.stderr.strip())
+    helped = subprocess.run([binary, "--help"], capture_output=True, text=True)
+    if helped.returncode != 0 or not helped.stdout.startswith("usage: compass-live") or "--rx FILE" not in helped.stdout:
+        raise SystemExit(f"FAIL: --help exited {helped.returncode}: {helped.stdout}{helped.stderr}")
+    print("ok: --help answers with the usage and the options")
     with tempfile.TemporaryDirectory() as d:
         eeprom = os.path.join(d, "eeprom.bin")
         live = Live(binary, stream, eeprom)

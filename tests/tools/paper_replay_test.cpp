@@ -60,7 +60,7 @@ std::vector<Heading> headings(const ReplayResult& r) {
     EXPECT_EQ(sentences[i].address, "HCHDG");
     EXPECT_EQ(sentences[i].fields.size(), 5u);
     out.push_back(Heading{r.trace[i].t_ms, testsupport::number(sentences[i], 0),
-                          r.trace[i].truth->true_pitch.value_or(0.0)});
+                          r.trace[i].truth.true_pitch.value_or(0.0)});
     EXPECT_EQ(out.back().deg.has_value(), r.trace[i].valid);
     if (out.back().deg) {
       EXPECT_DOUBLE_EQ(*out.back().deg, r.trace[i].heading_deg);
@@ -240,7 +240,7 @@ TEST(PaperOnShipMotion, RemovesThePitchWhereTheSignsAgreeAndDoublesItWhereNot) {
       if (!t.valid || t.t_ms % 5000 < 3000) continue;
       const size_t k = t.t_ms / 5000;
       if (k >= 8) continue;
-      sum[k] += angle_error(t.heading_deg, *t.truth->true_heading);
+      sum[k] += angle_error(t.heading_deg, *t.truth.true_heading);
       n[k] += 1;
     }
     for (size_t k = 0; k < 8; ++k) sum[k] /= n[k];

@@ -118,7 +118,7 @@ TEST(ReceiveLine, TheWindowIs120SecondsFromTheLastCommandAnsweredOk) {
   EXPECT_EQ(got, (std::vector<std::string>{"OK,UNLOCK", "OK,DIP", "OK,DIP", "ERR,DIP,LOCKED", "DIP,61.00"}));
 }
 
-TEST(ReceiveLine, ChecksRunInTheIssuesOrder) {
+TEST(ReceiveLine, ChecksRunInTheDocumentedOrder) {
   // LINE, CHECKSUM, COMMAND, NAME/WHICH, LOCKED, CALIBRATING, FIELDS, VALUE.
   const std::string too_long = "PKMZC,SET,DIP," + std::string(80, '1');
   const std::vector<std::string> got = answers({

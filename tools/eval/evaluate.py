@@ -357,7 +357,7 @@ def sea_report(results):
     return ("Degrees, each sentence's heading less the truth, from the window's start: max |error| with its mean "
             "(the alignment) removed, RMS about the mean, and the largest fast component (the error less its "
             "centred 30 s moving average). ✓/✗ against MSC.116(73) 4.3.2.3: ±1.5° and 0.5° fast.\n\n" +
-            "\n".join(lines) + "\n\nThe project's sea targets (issue 9):\n\n" + "\n".join(t) + "\n")
+            "\n".join(lines) + "\n\nThe project's own sea targets for the voyage, tighter than MSC.116:\n\n" + "\n".join(t) + "\n")
 
 
 # ---------------------------------------------------------------------- plots

@@ -2,11 +2,14 @@
 # Regenerates the evaluation: builds the optimised host tools, runs every
 # scenario in tools/streams/scenarios/ through compass-replay in raw, paper
 # and vector modes plus the accelerometer and gyro baselines, and rewrites
-# README's evaluation table and docs/img/*.png.
+# README's evaluation table and docs/img/*.png; then the sea grid's chart
+# (sea_grid.py) and the status table that quotes them (tools/status.py).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 tools/install-deps.sh
 dpkg-query -W python3-matplotlib >/dev/null 2>&1 || {
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends python3-matplotlib; }
 cmake --preset bench >/dev/null && cmake --build --preset bench >/dev/null
-exec /usr/bin/python3 tools/eval/evaluate.py
+/usr/bin/python3 tools/eval/evaluate.py
+/usr/bin/python3 tools/eval/sea_grid.py
+exec /usr/bin/python3 tools/status.py  # the status table quotes the tables above

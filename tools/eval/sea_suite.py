@@ -24,7 +24,8 @@ BASE = {
 }
 WINDOW_AFTER_SWING_S = 60.0
 
-# The hidden check's voyage (issue 9, "Targets"), scored from t = 100 s.
+# The voyage: a 20 deg roll with turns, the sensor 12 m forward and 8 m up,
+# scored from t = 100 s.
 VOYAGE = {
     "seed": 5, "duration_s": 400.0, "row_ms": 10,
     "calibration_swing_s": 90.0, "swing_rate_dps": 4.0, "swing_speed_mps": 2.0, "heading0_deg": 40.0,
@@ -73,7 +74,7 @@ def scenarios():
                  yaw=[[2.0, 15.0, 0.0]]),
     ]
     rows = [(n, w, c, start, True) for n, w, c in out]
-    rows.append(("voyage", "the hidden check's voyage: roll 20°/12 s, turns +2/−3°/s, arm 12 m fwd 8 m up",
+    rows.append(("voyage", "the voyage: roll 20°/12 s, turns +2/−3°/s, sensor 12 m forward and 8 m up",
                  copy.deepcopy(VOYAGE), VOYAGE_SCORED_FROM_S, True))
     # How the figures hang on the passage from the swing, which the hidden
     # check does not give: abrupt (speed and roll rate step), and a 3 s
@@ -116,7 +117,7 @@ def commands(cfg, compensated):
     return cmds
 
 
-# Bounds: MSC.116(73) 4.3.2.3, and the project's targets (issue 9).
+# Bounds: MSC.116(73) 4.3.2.3, and the project's own targets for the voyage.
 MSC_DYNAMIC_DEG = 1.5
 MSC_FAST_DEG = 0.5
 VOYAGE_TARGET = (1.0, 0.5)        # max with the mean removed, fast

@@ -5,7 +5,7 @@
 // stream is played from its start and held at its last row.
 //
 //   compass-live (--device PATH | --pty) [--mode paper|raw|vector] [--seconds N]
-//                [--eeprom FILE] STREAM.csv
+//                [--eeprom FILE] [--rx FILE] STREAM.csv
 //
 // --pty makes a pseudo-terminal and prints its path ("compass-live: pty
 // /dev/pts/N") for a terminal or gpsd to open. --eeprom keeps the data
@@ -17,6 +17,13 @@
 // defaults, with the calibration alarm, when it holds none valid. --seconds
 // 0 runs until SIGINT or SIGTERM. $PKMZC,REBOOT restarts the firmware as a
 // software reset.
+//
+// --rx FILE, in compass-replay's format (rows t_ms,line on the stream's
+// clock), puts scripted lines (a GNSS's RMC, commands) on the receive line
+// at their times, beside what arrives from the device: the two share the
+// one line, each line whole, the earlier first. A scripted line due while
+// the device is part-way through a line waits for its end (or for a second
+// without a byte from it).
 #include <fcntl.h>
 #include <termios.h>
 #include <unistd.h>
@@ -35,6 +42,7 @@
 #include "dspic_model/mcu_model.h"
 #include "dspic_model/target_api.h"
 #include "replay.h"
+#include "rx_script.h"
 #include "stream.h"
 
 namespace {
@@ -44,7 +52,20 @@ void on_signal(int) { g_stop = 1; }
 
 constexpr const char* kUsage =
     "usage: compass-live (--device PATH | --pty) [--mode paper|raw|vector] [--seconds N]\n"
-    "                    [--eeprom FILE] STREAM.csv\n";
+    "                    [--eeprom FILE] [--rx FILE] STREAM.csv\n";
+
+constexpr const char* kHelp =
+    "\n"
+    "Runs the firmware in real time on the dsPIC's register model, with its UART\n"
+    "wired to a serial device or to a new pseudo-terminal, while STREAM.csv plays\n"
+    "the sensors (held at its last row after the end).\n"
+    "\n"
+    "  --device PATH   a serial device or an existing pty\n"
+    "  --pty           make a pseudo-terminal and print its path\n"
+    "  --mode M        paper, raw or vector, when there is no --eeprom\n"
+    "  --seconds N     run this long; 0 runs until Ctrl-C (default 30)\n"
+    "  --eeprom FILE   keep the data EEPROM in FILE (absent: a blank unit)\n"
+    "  --rx FILE       scripted lines t_ms,line put on the receive line\n";
 
 using Cells = std::array<uint16_t, host::Mcu::kEepromWords>;
 
@@ -89,7 +110,7 @@ int open_pty(std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string device, stream_path, eeprom_path;
+  std::string device, stream_path, eeprom_path, rx_path;
   bool pty = false;
   compass::Settings settings = compass::kDefaultSettings;
   double seconds = 30;
@@ -109,6 +130,11 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--eeprom" && has_value) {
       eeprom_path = argv[++i];
+    } else if (a == "--rx" && has_value) {
+      rx_path = argv[++i];
+    } else if (a == "-h" || a == "--help") {
+      std::printf("%s%s", kUsage, kHelp);
+      return 0;
     } else if (a == "--mode" && has_value) {
       const std::string m = argv[++i];
       if (m == "paper") {
@@ -133,8 +159,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::vector<host::StreamRow> rows;
+  std::vector<host::RxLine> script;
   try {
     rows = host::load_stream(stream_path);
+    if (!rx_path.empty()) script = host::load_rx_script(rx_path);
   } catch (const host::StreamError& e) {
     std::fprintf(stderr, "compass-live: %s\n", e.what());
     return 2;
@@ -177,7 +205,8 @@ int main(int argc, char** argv) {
     mcu.power_on(true);
     mcu.eeprom = saved;
   }
-  host::StreamPlayer player(rows);
+  host::VectorRows source(rows);
+  host::StreamPlayer player(source);
   player.attach(mcu);
   // As the part powers up (main.cpp, Board::start): the settings stored in
   // the EEPROM, or the defaults, with the calibration alarm, when it holds
@@ -187,6 +216,10 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   size_t sent = 0;
   uint64_t rx_free = 0;  // when the receive line is free for the next character
+  const uint32_t t0_ms = rows.front().t_ms;
+  size_t next_script = 0;
+  bool device_mid_line = false;  // the device has sent part of a line
+  uint64_t device_last_byte = 0;
   const uint64_t pass = dspic::kFcy / 1000;  // 1 ms of simulated time a pass
   while (!g_stop) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -206,14 +239,25 @@ int main(int argc, char** argv) {
       const char c = static_cast<char>(wire[sent].value);
       if (write(fd, &c, 1) != 1) break;  // nobody listening: the byte is gone, as on a wire
     }
+    // In order, one character time each at the line's baud, from when the
+    // line is free.
+    const auto put = [&](uint8_t c) {
+      const uint64_t at = (rx_free > mcu.now() ? rx_free : mcu.now()) + mcu.uart_char_cycles();
+      mcu.uart_inject(at, c);
+      rx_free = at;
+    };
     char in[256];
     const ssize_t n = read(fd, in, sizeof in);
     for (ssize_t i = 0; i < n; ++i) {
-      // In order, one character time each at the line's baud, from when
-      // the line is free.
-      const uint64_t at = (rx_free > mcu.now() ? rx_free : mcu.now()) + mcu.uart_char_cycles();
-      mcu.uart_inject(at, static_cast<uint8_t>(in[i]));
-      rx_free = at;
+      put(static_cast<uint8_t>(in[i]));
+      device_mid_line = in[i] != '\n';
+      device_last_byte = mcu.now();
+    }
+    if (device_mid_line && mcu.now() - device_last_byte > mcu.ms_to_cycles(1000)) device_mid_line = false;
+    while (!device_mid_line && next_script < script.size() &&
+           mcu.ms_to_cycles(script[next_script].t_ms > t0_ms ? script[next_script].t_ms - t0_ms : 0) <= mcu.now()) {
+      for (char c : script[next_script].bytes + "\r\n") put(static_cast<uint8_t>(c));
+      ++next_script;
     }
     if (!eeprom_path.empty() && mcu.eeprom != saved) {
       saved = mcu.eeprom;

@@ -17,12 +17,20 @@
 //
 // --rx feeds the UART's receive line from a script of rows t_ms,line
 // (hal/host/rx_script.h): commands and other talkers' sentences reach the
-// firmware through the same path as on the part.
+// firmware through the same path as on the part. A line timed at or after
+// the stream's last row is never sent, and stderr counts them.
+//
+// The stream is read a row at a time and each sentence written as it is
+// sent (each line flushed to a terminal or a pipe), so memory does not
+// grow with the stream's length; a bad row is found when it is reached.
 //
 // Exit status: 0 on success, 2 on a bad command line or a malformed stream,
 // 3 when a requested calibration was refused (the run still completes), 4
 // when the watchdog timed out (a pass went 512 ms without a control cycle:
 // the part would have restarted), which every replay test thereby checks.
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -54,39 +62,56 @@ int usage_error(const std::string& why) {
   return 2;
 }
 
-bool write_trace(const std::string& path, const host::ReplayResult& r) {
-  std::ofstream out(path);
-  if (!out) return false;
-  out << "t_ms,heading_deg,pitch_deg,roll_deg,valid,magnetic_deg,true_deg\n";
-  // Invalid values are empty cells, as they are null fields on the wire.
+// One trace row: invalid values are empty cells, as they are null fields on
+// the wire.
+void write_trace_row(std::ostream& out, const host::TraceRow& row) {
   char cell[32];
-  for (const host::TraceRow& row : r.trace) {
-    out << row.t_ms << ',';
-    if (row.valid) {
-      std::snprintf(cell, sizeof cell, "%.1f", row.heading_deg);
-      out << cell;
-    }
-    out << ',';
-    if (row.tilt_valid) {
-      std::snprintf(cell, sizeof cell, "%.2f,%.2f", row.pitch_deg, row.roll_deg);
-      out << cell;
-    } else {
-      out << ',';
-    }
-    out << ',' << (row.valid ? 1 : 0) << ',';
-    if (row.magnetic_valid) {
-      std::snprintf(cell, sizeof cell, "%.1f", row.magnetic_deg);
-      out << cell;
-    }
-    out << ',';
-    if (row.true_valid) {
-      std::snprintf(cell, sizeof cell, "%.1f", row.true_deg);
-      out << cell;
-    }
-    out << '\n';
+  out << row.t_ms << ',';
+  if (row.valid) {
+    std::snprintf(cell, sizeof cell, "%.1f", row.heading_deg);
+    out << cell;
   }
-  return static_cast<bool>(out);
+  out << ',';
+  if (row.tilt_valid) {
+    std::snprintf(cell, sizeof cell, "%.2f,%.2f", row.pitch_deg, row.roll_deg);
+    out << cell;
+  } else {
+    out << ',';
+  }
+  out << ',' << (row.valid ? 1 : 0) << ',';
+  if (row.magnetic_valid) {
+    std::snprintf(cell, sizeof cell, "%.1f", row.magnetic_deg);
+    out << cell;
+  }
+  out << ',';
+  if (row.true_valid) {
+    std::snprintf(cell, sizeof cell, "%.1f", row.true_deg);
+    out << cell;
+  }
+  out << '\n';
 }
+
+// Writes each byte as the UART sends it and each trace row as its cycle
+// runs. To a terminal or a pipe each line is flushed as it ends, so a
+// reader sees it then; to a file stdio's buffering is kept.
+class StreamingSink : public host::ReplaySink {
+ public:
+  explicit StreamingSink(std::ostream* trace) : trace_(trace) {
+    struct stat st {};
+    flush_lines_ = isatty(STDOUT_FILENO) != 0 || (fstat(STDOUT_FILENO, &st) == 0 && S_ISFIFO(st.st_mode));
+  }
+  void uart(const std::string& bytes) override {
+    std::fwrite(bytes.data(), 1, bytes.size(), stdout);
+    if (flush_lines_ && bytes.find('\n') != std::string::npos) std::fflush(stdout);
+  }
+  void trace(const host::TraceRow& row) override {
+    if (trace_ != nullptr) write_trace_row(*trace_, row);
+  }
+
+ private:
+  std::ostream* trace_;
+  bool flush_lines_ = false;
+};
 
 }  // namespace
 
@@ -165,14 +190,29 @@ int main(int argc, char** argv) {
 
   int status = 0;
   try {
-    const auto rows = host::load_stream(stream_path);
+    std::ifstream stream_file(stream_path);
+    if (!stream_file) throw host::StreamError(stream_path, 0, 0, "cannot open file");
+    host::StreamReader rows(stream_file, stream_path);
     if (!rx_path.empty()) options.rx = host::load_rx_script(rx_path);
-    const host::ReplayResult result = host::replay(rows, settings, options);
-    std::fwrite(result.uart.data(), 1, result.uart.size(), stdout);
+    std::ofstream trace_file;
+    if (!trace_path.empty()) {
+      trace_file.open(trace_path);
+      if (!trace_file) {
+        std::cerr << "compass-replay: cannot write trace " << trace_path << "\n";
+        return 2;
+      }
+      trace_file << "t_ms,heading_deg,pitch_deg,roll_deg,valid,magnetic_deg,true_deg\n";
+    }
+    StreamingSink sink(trace_path.empty() ? nullptr : &trace_file);
+    const host::ReplayResult result = host::replay(rows, settings, options, sink);
     std::fflush(stdout);
-    if (!trace_path.empty() && !write_trace(trace_path, result)) {
+    if (!trace_path.empty() && !trace_file.flush()) {
       std::cerr << "compass-replay: cannot write trace " << trace_path << "\n";
       return 2;
+    }
+    if (result.rx_lines_after_end != 0) {
+      std::cerr << "compass-replay: " << result.rx_lines_after_end
+                << " --rx lines timed at or after the stream's last row were not sent\n";
     }
     if (result.calibrated) {
       const auto& c = result.calibration;

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "adc.h"
@@ -95,6 +96,11 @@ class Mcu {
   // ---- UART1 wire
   using WireByte = Uart::WireByte;
   const std::vector<WireByte>& uart_wire() const { return uart_.wire(); }
+  // Appends the bytes sent since the last take to `out` and forgets them.
+  void take_uart_wire(std::string& out) {
+    for (const WireByte& b : uart_.wire()) out.push_back(static_cast<char>(b.value));
+    uart_.forget_wire();
+  }
   // A character that arrives on U1ARX at `cycle` (its stop bit ending then).
   void uart_inject(uint64_t cycle, uint8_t value, bool framing_error = false) {
     uart_.inject(cycle, value, framing_error);

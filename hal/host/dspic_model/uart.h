@@ -29,6 +29,7 @@ class Uart : public Peripheral {
   void part_reset();
 
   const std::vector<WireByte>& wire() const { return wire_; }
+  void forget_wire() { wire_.clear(); }  // a reader that took the bytes keeps memory flat
   // A character that arrives on U1ARX at `cycle` (its stop bit ending then).
   void inject(uint64_t cycle, uint8_t value, bool framing_error = false);
   uint64_t char_cycles() const;  // ten bits at the set baud

@@ -116,4 +116,34 @@ TEST_F(BoardTest, AWatchdogOrTrapResetIsAnnouncedOnceInATxt) {
   EXPECT_EQ(mclr.find("$HCTXT"), std::string::npos);
 }
 
+// SCL held low for good mid-run: the cycles go on at their rate, HDG goes
+// null and the sensor alarm rises; released, the heading returns within
+// the stuck bus's once-a-second retry.
+TEST_F(BoardTest, AStuckClockLineNullsTheHeadingAndItReturnsWhenReleased) {
+  const auto run_s = [](double seconds) {
+    for (int i = 0; i < int(seconds * 4000); ++i) {
+      host::target::loop_once();
+      run_for(us(250));
+    }
+  };
+  mcu().analog = [](uint8_t, uint64_t) -> uint16_t { return 492; };  // the pendulum level
+  run_s(2.0);
+  ASSERT_NE(wire_text().find("$HCHDG,2"), std::string::npos) << "no heading before the fault";
+  const size_t stuck_at = wire_text().size();
+  const uint32_t cycles_before = host::target::counters().cycles;
+  mcu().slave.stretch_forever = true;
+  run_s(3.0);
+  const std::string stuck = wire_text().substr(stuck_at);
+  EXPECT_GE(host::target::counters().cycles - cycles_before, 148u);  // 50 a second, none lost
+  EXPECT_EQ(mcu().watchdog_timeouts(), 0u);
+  const std::string last_second = stuck.substr(stuck.size() * 2 / 3);
+  EXPECT_NE(last_second.find("$HCHDG,,"), std::string::npos) << last_second.substr(0, 300);
+  EXPECT_EQ(last_second.find("$HCHDG,2"), std::string::npos) << "a heading while the bus was stuck";
+  EXPECT_NE(stuck.find(",001,A,"), std::string::npos) << stuck.substr(0, 600);
+  const size_t released_at = wire_text().size();
+  mcu().slave.stretch_forever = false;
+  run_s(1.5);
+  EXPECT_NE(wire_text().substr(released_at).find("$HCHDG,2"), std::string::npos);
+}
+
 }  // namespace

@@ -12,6 +12,9 @@ using namespace dspic;
 
 class I2cMasterTest : public PortTest {};
 
+using ModelI2c = I2cMaster<host::ModelBus, Tick<host::ModelBus>>;
+constexpr double kBudgetUs = ModelI2c::kEventBudgetUs;
+
 TEST_F(I2cMasterTest, RunsAt100kHz) {
   EXPECT_EQ(reg(sfr::I2CBRG), kI2cBrg);
   // One SCL period is I2CBRG + 1 + Fcy/1111111 cycles (DS70046).
@@ -71,11 +74,49 @@ TEST_F(I2cMasterTest, AModuleThatNeverReleasesTheClockTimesOutWithinItsBudget) {
   const uint64_t t0 = mcu().now();
   EXPECT_EQ(host::target::frontend_read(r), I2cError::kTimeout);
   // One event's budget, plus the clean-up; never more than a few ms.
-  EXPECT_LT(elapsed_us(t0), 3 * I2cMaster<host::ModelBus>::kEventBudgetUs);
+  EXPECT_LT(elapsed_us(t0), 3 * kBudgetUs);
   // Later reads fail as fast: the loop is never held.
   const uint64_t t1 = mcu().now();
   EXPECT_NE(host::target::frontend_read(r), I2cError::kNone);
-  EXPECT_LT(elapsed_us(t1), 3 * I2cMaster<host::ModelBus>::kEventBudgetUs);
+  EXPECT_LT(elapsed_us(t1), 3 * kBudgetUs);
+}
+
+TEST_F(I2cMasterTest, SclHeldLowIsAStuckBusTriedOnceASecondUntilItIsReleased) {
+  mcu().slave.stretch_forever = true;  // SCL held low from the first byte on
+  compass::port::FrontendReading r{};
+  EXPECT_EQ(host::target::frontend_read(r), I2cError::kTimeout);
+  ASSERT_FALSE(mcu().scl_level());
+  // Found before a START: at most kSclWaitMs of waiting for SCL to rise.
+  uint64_t t0 = mcu().now();
+  EXPECT_EQ(host::target::frontend_read(r), I2cError::kBusStuck);
+  EXPECT_LE(elapsed_us(t0), 1000.0 * ModelI2c::kSclWaitMs + 100.0);
+  EXPECT_GE(elapsed_us(t0), 900.0);  // it did wait: the tick moved on
+  // Within the second after, every read fails at once and the bus is left
+  // alone (no START: the slave sees no transaction).
+  const uint32_t transactions = mcu().slave.transactions();
+  for (int i = 0; i < 45; ++i) {  // 45 cycles of 20 ms: 0.9 s
+    run_for(us(20000));
+    t0 = mcu().now();
+    ASSERT_EQ(host::target::frontend_read(r), I2cError::kBusStuck);
+    ASSERT_LT(elapsed_us(t0), 50.0);
+  }
+  EXPECT_EQ(mcu().slave.transactions(), transactions);
+  // A second after it was found, it is tried again: still stuck.
+  run_for(us(120000));
+  t0 = mcu().now();
+  EXPECT_EQ(host::target::frontend_read(r), I2cError::kBusStuck);
+  EXPECT_GE(elapsed_us(t0), 900.0);
+  // Released: the next try, within the second, reads the module again.
+  mcu().slave.stretch_forever = false;
+  ASSERT_TRUE(mcu().scl_level());
+  int tries = 0;
+  while (host::target::frontend_read(r) != I2cError::kNone && tries < 60) {
+    run_for(us(20000));
+    ++tries;
+  }
+  EXPECT_LE(tries, 51);  // at most a second of 20 ms cycles
+  EXPECT_GE(tries, 40);  // and not before the second was up
+  EXPECT_EQ(r.bearing_tenths, 2221);
 }
 
 TEST_F(I2cMasterTest, SdaHeldLowIsACollisionThatRecoveryClocksFree) {

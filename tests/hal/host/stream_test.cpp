@@ -1,5 +1,7 @@
 #include "stream.h"
 
+#include "replay.h"
+
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -76,6 +78,64 @@ TEST(Stream, RowAtFindsTheRowInForce) {
   EXPECT_EQ(row_at(rows, 29, 1), 1u);
   EXPECT_EQ(row_at(rows, 1000, 1), 2u);
   EXPECT_EQ(row_at(rows, 5, 2), 0u);  // a stale hint is not trusted
+}
+
+TEST(Stream, AByteOrderMarkBeforeTheHeaderIsSkipped) {
+  // As a spreadsheet program saves "CSV UTF-8".
+  const auto rows = parse(std::string("\xEF\xBB\xBF") + kHeader + "0,100,1,2,3,4\n");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(*rows[0].bearing_tenths, 100);
+}
+
+TEST(Stream, TheReaderGivesRowsOneAtATime) {
+  std::istringstream in(std::string(kHeader) + "0,1,0,0,0,0\n\n10,2,0,0,0,0\n5,3,0,0,0,0\n");
+  StreamReader reader(in, "s.csv");
+  StreamRow r;
+  ASSERT_TRUE(reader.next(r));
+  EXPECT_EQ(r.t_ms, 0u);
+  ASSERT_TRUE(reader.next(r));  // the blank line skipped
+  EXPECT_EQ(r.t_ms, 10u);
+  EXPECT_EQ(reader.rows_read(), 2u);
+  try {  // a time going back is found when its row is read
+    reader.next(r);
+    FAIL() << "no error";
+  } catch (const StreamError& e) {
+    EXPECT_EQ(std::string(e.what()).substr(0, 9), "s.csv:5:1");
+  }
+}
+
+// Rows every 10 ms, counting how many were asked for.
+class CountingRows : public RowSource {
+ public:
+  explicit CountingRows(uint32_t n) : n_(n) {}
+  bool next(StreamRow& row) override {
+    if (given_ == n_) return false;
+    row = StreamRow{};
+    row.t_ms = 10 * given_++;
+    row.bearing_tenths = static_cast<uint16_t>(given_ % 3600);
+    return true;
+  }
+  uint32_t given_ = 0;
+
+ private:
+  uint32_t n_;
+};
+
+TEST(StreamPlayer, ReadsAsTimeComesAndKeepsOnlyASecond) {
+  CountingRows source(100000);  // 1000 s
+  StreamPlayer player(source);
+  for (uint32_t t = 0; t < 999000; t += 7) {
+    const StreamRow& r = player.at_ms(t);
+    ASSERT_EQ(r.t_ms, t / 10 * 10);  // the row in force
+    ASSERT_LE(source.given_, t / 10 + 2);  // one row read ahead, no more
+    ASSERT_LE(player.rows_kept(), StreamPlayer::kKeepMs / 10 + 3);
+  }
+  const StreamRow& earlier = player.at_ms(999000 - 900);  // within the second kept
+  EXPECT_EQ(earlier.t_ms, 999000u - 900u);
+  EXPECT_THROW(player.at_ms(10000), std::logic_error);  // long forgotten: an error, never a wrong row
+  EXPECT_TRUE(player.has_row_after(999980));
+  EXPECT_FALSE(player.has_row_after(999990));
+  EXPECT_EQ(player.at_ms(2000000).t_ms, 999990u);  // held at the last row
 }
 
 }  // namespace

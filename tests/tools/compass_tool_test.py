@@ -1,0 +1,174 @@
+#!/usr/bin/env python3
+"""tools/compass-tool against compass-live's pty, the real serial path, with
+no mock of the unit (ctest Tool.*).
+
+    compass_tool_test.py COMPASS_LIVE COMPASS_REPLAY DATA_DIR
+
+- errors: no such port (2); a port where nothing talks (3, in about 3 s); a
+  talker that never answers (5, the command named); a refusal (4, the
+  $PKMZR,ERR line shown);
+- calibrate on a blank unit with the simulator kit's swing and its RMC:
+  the verdict and the 18 sectors of compass-replay --calibrate-first-ms on
+  the same stream, DEV fitted, the card drawn, SAVE, and the heading after
+  it within 0.1 deg of the replay's;
+- info after it: calibrated, the card, the line speed, the reset cause.
+"""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import tty
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+TOOL = os.path.join(ROOT, "tools", "compass-tool")
+
+LIVE, REPLAY, DATA = sys.argv[1:4] if len(sys.argv) >= 4 else (
+    os.path.join(ROOT, "build/host/bin/compass-live"), os.path.join(ROOT, "build/host/bin/compass-replay"),
+    os.path.join(ROOT, "tests/data"))
+del sys.argv[1:4]
+KIT = os.path.join(DATA, "commissioning_kit.csv")
+KIT_RX = os.path.join(DATA, "commissioning_kit.rx.csv")
+
+
+def tool(*args, timeout=300):
+    return subprocess.run([sys.executable, TOOL, *args], capture_output=True, text=True, timeout=timeout)
+
+
+def checksum(body):
+    x = 0
+    for c in body:
+        x ^= ord(c)
+    return x
+
+
+class Errors(unittest.TestCase):
+    def test_no_such_port(self):
+        p = tool("--port", "/dev/no-such-port", "info")
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("no such port /dev/no-such-port", p.stderr)
+
+    def test_a_port_where_nothing_talks(self):
+        master, slave = os.openpty()
+        tty.setraw(master)
+        try:
+            t0 = time.monotonic()
+            p = tool("--port", os.ttyname(slave), "info")
+            self.assertEqual(p.returncode, 3, p.stderr)
+            self.assertIn("no valid sentence", p.stderr)
+            self.assertLess(time.monotonic() - t0, 8.0)
+        finally:
+            os.close(master)
+            os.close(slave)
+
+    def test_a_talker_that_never_answers(self):
+        master, slave = os.openpty()
+        tty.setraw(master)
+        stop = threading.Event()
+
+        def talk():
+            body = "HCHDG,100.0,,,,"
+            while not stop.is_set():
+                os.write(master, f"${body}*{checksum(body):02X}\r\n".encode())
+                time.sleep(0.1)
+        t = threading.Thread(target=talk, daemon=True)
+        t.start()
+        try:
+            p = tool("--port", os.ttyname(slave), "send", "PKMZC,GET,DIP")
+            self.assertEqual(p.returncode, 5, p.stderr)
+            self.assertIn("no answer to $PKMZC,GET,DIP*44", p.stderr)
+        finally:
+            stop.set()
+            t.join()
+            os.close(master)
+            os.close(slave)
+
+
+class OnCompassLive(unittest.TestCase):
+    """One blank unit: calibrated through the tool, then read back."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory()
+        eeprom = os.path.join(cls.dir.name, "unit.eeprom")
+        cls.live = subprocess.Popen([LIVE, "--pty", "--seconds", "0", "--eeprom", eeprom, "--rx", KIT_RX, KIT],
+                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        first = cls.live.stdout.readline()
+        assert first.startswith("compass-live: pty "), first
+        cls.pty = first.split()[-1]
+        cls.started = time.monotonic()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.live.terminate()
+        cls.live.wait(timeout=10)
+        cls.dir.cleanup()
+
+    def test_1_calibrate_as_the_replay_does(self):
+        png = os.path.join(self.dir.name, "card.png")
+        p = tool("--port", self.pty, "calibrate", "--yes", "--png", png, "--timeout", "200")
+        print(p.stdout)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        finish = re.search(r"finish: \$PKMZR,CAL,(\w+),(\d+),", p.stdout)
+        self.assertIsNotNone(finish, p.stdout)
+        self.assertRegex(p.stdout, r"sectors 18/18")
+        self.assertIn("deviation: $PKMZR,DEV,OK,", p.stdout)
+        self.assertTrue(os.path.getsize(png) > 1000)
+        self.assertIn("saved", p.stdout)
+        # compass-replay on the same stream, the swing taken as a calibration.
+        r = subprocess.run([REPLAY, "--calibrate-first-ms", "100000", "--rx", KIT_RX, KIT],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        m = re.search(r"calibration (\w+): \d+ samples, (\d+) of 18 sectors", r.stderr)
+        self.assertEqual((finish.group(1), finish.group(2)), (m.group(1), m.group(2)))
+        # compass-live holds the stream's last row after its end: so does this
+        # copy, for 18 s more, so that both headings have settled there.
+        held = os.path.join(self.dir.name, "kit_held.csv")
+        with open(KIT) as src:
+            rows = src.read().splitlines()
+        last = rows[-1].split(",")
+        with open(held, "w") as dst:
+            dst.write("\n".join(rows + [",".join(["130000"] + last[1:])]) + "\n")
+        r = subprocess.run([REPLAY, "--calibrate-first-ms", "100000", "--rx", KIT_RX, held],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.__class__.replay_heading = float(re.findall(r"\$HCHDG,([\d.]+),", r.stdout)[-1])
+
+    def test_2_the_heading_after_it_is_the_replays(self):
+        # Past the stream's end (112 s) and settled, as the held replay's last.
+        time.sleep(max(0.0, self.started + 118.0 - time.monotonic()))
+        import serial
+        s = serial.Serial(self.pty, 4800, timeout=0.2)
+        try:
+            deadline, headings, buf = time.monotonic() + 3.0, [], b""
+            while time.monotonic() < deadline:
+                buf += s.read(4096)
+            headings = [float(h) for h in re.findall(rb"\$HCHDG,([\d.]+),", buf)]
+        finally:
+            s.close()
+        self.assertTrue(headings)
+        # In tenths, as sent: within one.
+        self.assertLessEqual(abs(round(headings[-1] * 10) - round(self.replay_heading * 10)), 1,
+                             (headings[-5:], self.replay_heading))
+
+    def test_3_info_reads_it_back(self):
+        p = tool("--port", self.pty, "info")
+        print(p.stdout)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertRegex(p.stdout, r"calibration\s+CALIBRATED")
+        self.assertRegex(p.stdout, r"line speed \(baud\)\s+4800")
+        self.assertRegex(p.stdout, r"reset cause\s+POR")
+        self.assertRegex(p.stdout, r"ALIGN \(deg\)\s+-?\d+\.\d")
+
+    def test_4_a_refusal_is_shown(self):
+        p = tool("--port", self.pty, "send", "PKMZC,GET,BOGUS")
+        self.assertEqual(p.returncode, 4, p.stderr)
+        self.assertIn("$PKMZR,ERR,NAME,UNKNOWN*", p.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)

@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""README's "Status at a glance", written from README's own generated tables
+(Budgets, the sea chart, the evaluation), so that it cannot say other than
+they do.
+
+    tools/status.py           rewrites the table between its markers
+    tools/status.py --check   fails (1) when the table is not what they give
+
+tools/budgets.sh, tools/eval/run.sh and tools/eval/sea_grid.py run it after
+they rewrite their tables; ctest Docs.StatusTable runs --check.
+"""
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import readme_blocks  # noqa: E402
+from readme_blocks import block  # noqa: E402
+
+
+def row(text, starts, what):
+    for line in text.splitlines():
+        if line.startswith(starts):
+            return [c.strip() for c in line.strip().strip("|").split("|")]
+    raise SystemExit(f"status: no row for {what} in README (a row starting {starts!r})")
+
+
+def figure(cell, pattern, what):
+    m = re.search(pattern, cell)
+    if not m:
+        raise SystemExit(f"status: {what}: {pattern!r} not in {cell!r}")
+    return m
+
+
+def table(doc):
+    budgets = block(doc, "budgets")
+    flash = row(budgets, "| dsPIC30F4012 flash, **XC16 v2.10's code generator** via llvm-cbe, linked --gc-sections, "
+                "at the Free", "flash at the Free licence")
+    words = figure(flash[1], r"([\d,]+) words \(([\d.]+) %", "flash").groups()
+    ram = row(budgets, "| dsPIC30F4012 RAM: .data + .bss from XC16's link", "RAM")
+    ram_m = figure(ram[1], r"([\d,]+) \+ ([\d,]+) = ([\d,]+) B", "RAM").groups()
+    ram_bound = figure(ram[2], r"([\d,]+) B", "RAM bound").group(1)
+    ram_ok = "over the" not in ram[1]
+    cpu = [float(m.group(1)) for m in re.finditer(r"([\d.]+) % of Fcy at 50 Hz", budgets)]
+    if not cpu:
+        raise SystemExit("status: no CPU figure in Budgets")
+    grid = block(doc, "seagrid")
+    grid_cells = [c for line in grid.splitlines() if line.startswith("| ") and " m |" in line[:8]
+                  for c in line.split("|")[2:-1]]
+    held = sum(c.strip().startswith("✓") for c in grid_cells)
+    others = [(r[0], r[1].startswith("✓")) for r in
+              ([c.strip() for c in line.strip().strip("|").split("|")] for line in grid.splitlines()
+               if line.startswith("| ") and ("irregular" in line or "turning" in line))]
+    failing = [w.split(":")[0].replace("`", "") for w, ok in others if not ok]
+    evaluation = block(doc, "eval")
+    static = [line for line in evaluation.splitlines() if "| static |" in line or "| follow-up" in line]
+    vector_ok = sum(line.split("|")[6].strip().endswith("✓") for line in static)
+
+    rows = [
+        ("The firmware's logic: heading chain, sea compensation, calibration, commands, NMEA",
+         "✓ tested on the host (`tools/test-all.sh`), under ASan, UBSan and libFuzzer"),
+        ("A 16-bit `int`, bare metal",
+         "✓ the same firmware on an AVR proxy under simavr: NMEA byte-identical to the host's"),
+        ("Clients",
+         "✓ gpsd and the Signal K NMEA 0183 parser read what it sends; `compass-live` serves a pty"),
+        ("The dsPIC30F4012 drivers",
+         "✓ on a register model of the part written from Microchip's manuals; ✗ not on a part"),
+        ("Flash: does the image fit?",
+         f"✓ {words[0]} of 16,384 words ({16384 - int(words[0].replace(',', ''))} to spare), measured with XC16 "
+         f"v2.10's code generator via "
+         f"llvm-cbe at the Free licence; ✗ over the goal of 12,288"),
+        ("RAM: does it fit?",
+         f"{'✓' if ram_ok else '✗'} {ram_m[2]} of the part's 2,048 B ({ram_m[0]} static, XC16's link, + {ram_m[1]} "
+         f"stack, the deepest of three estimates): {'within' if ram_ok else 'over'} the project's {ram_bound} B "
+         f"bound, which keeps a margin for the stack"),
+        ("CPU",
+         f"{max(cpu):.1f} % of the dsPIC's cycles at the worst update: an estimate from the AVR's count ÷ 3"),
+        ("Built by MPLAB XC-DSC, flashed, run on a dsPIC30F4012",
+         "✗ never: no XC-DSC, programmer or part here (the build is written and configured, not run)"),
+        ("MSC.116(73) static and follow-up accuracy",
+         f"✓ vector mode within the limits on {vector_ok} of {len(static)} bench scenarios, on the "
+         f"project's own ship-motion generator"),
+        ("MSC.116(73) 4.3.2.3 at sea",
+         f"✓ on {held} of {len(grid_cells)} regular seas of the chart below, on the generator only; "
+         + (f"✗ on the chart's other seas: {', '.join(failing)}" if failing else "✓ on its other seas too")),
+    ]
+    out = ["| | status |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows]
+    return "\n".join(out) + "\n"
+
+
+def main(argv):
+    return readme_blocks.write_or_check("status", table(open(readme_blocks.README).read()), "--check" in argv,
+                                        "status")
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
