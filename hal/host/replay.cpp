@@ -37,7 +37,7 @@ bool StreamPlayer::read_one() {
   return true;
 }
 
-bool StreamPlayer::has_row_after(uint32_t t_ms) {
+bool StreamPlayer::has_row_after(uint64_t t_ms) {
   while (window_.back().t_ms <= t_ms) {
     if (!read_one()) return false;
   }
@@ -148,7 +148,7 @@ ReplayResult replay(RowSource& rows, const compass::Settings& settings, const Re
   if (options.calibrate_first_ms > 0) target::start_calibration();
   // Every cycle due before the stream's last row (which holds for no time)
   // runs, and no other. The AVR proxy stops by the same rule.
-  while (player.has_row_after(t0 + clock_offset_ms + target::next_cycle_ms())) {
+  while (player.has_row_after(uint64_t{t0} + clock_offset_ms + target::next_cycle_ms())) {
     const uint32_t before = target::hdg_count();
     target::loop_once();
     if (mcu.reset_requested()) {

@@ -34,8 +34,9 @@ class StreamPlayer {
   const StreamRow& at_cycle(uint64_t cycle);
   const StreamRow& at_ms(uint32_t t_ms);
   uint32_t first_ms() const { return first_ms_; }
-  // Whether the stream has a row later than t_ms (reading ahead to know).
-  bool has_row_after(uint32_t t_ms);
+  // Whether the stream has a row later than t_ms (reading ahead to know);
+  // 64-bit, so that a time past the last row near 2^32 ms cannot wrap.
+  bool has_row_after(uint64_t t_ms);
   // The latest row read: the stream's last once has_row_after() said no.
   uint32_t last_read_ms() const { return window_.back().t_ms; }
   size_t rows_kept() const { return window_.size(); }

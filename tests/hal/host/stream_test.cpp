@@ -138,5 +138,15 @@ TEST(StreamPlayer, ReadsAsTimeComesAndKeepsOnlyASecond) {
   EXPECT_EQ(player.at_ms(2000000).t_ms, 999990u);  // held at the last row
 }
 
+TEST(StreamPlayer, ATimePastTheLastRowNearTheClocksEndDoesNotWrap) {
+  std::vector<StreamRow> rows(2);
+  rows[0].t_ms = 0xFFFFFF00u;
+  rows[1].t_ms = 0xFFFFFFF0u;
+  VectorRows source(rows);
+  StreamPlayer player(source);
+  EXPECT_TRUE(player.has_row_after(0xFFFFFF00u));
+  EXPECT_FALSE(player.has_row_after(uint64_t{0xFFFFFFF0u} + 20u));  // 2^32 + 4: past the end, not 4
+}
+
 }  // namespace
 }  // namespace host
