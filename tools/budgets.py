@@ -31,6 +31,8 @@ import subprocess
 import sys
 import tempfile
 
+import readme_blocks  # tools/, beside this file
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PROXY = os.path.join(ROOT, "build", "avr-proxy")
 AVR_HZ = 16_000_000
@@ -231,28 +233,16 @@ def check_cpu():
 def main():
     if "--check-cpu" in sys.argv:
         return check_cpu()
-    begin, end = "<!-- budgets:begin -->", "<!-- budgets:end -->"
-    readme = os.path.join(ROOT, "README.md")
-    doc = open(readme).read()
     try:
         text = table()
     except NoXc16 as e:
         print(f"budgets: the table leads with XC16's figures, and {e}", file=sys.stderr)
         return SKIP if "--check" in sys.argv else 1
     print(text)
-    if "--check" in sys.argv:
-        shown = doc[doc.index(begin) + len(begin):doc.index(end)].strip() if begin in doc else ""
-        if shown != text.strip():
-            print("FAIL: README's Budgets table is not what a fresh run gives: run tools/budgets.sh")
-            return 1
-        print("ok: README's Budgets table is current")
-        return 0
-    print(host_timings())
-    if begin in doc and end in doc:
-        doc = doc[:doc.index(begin) + len(begin)] + "\n" + text + "\n" + doc[doc.index(end):]
-        open(readme, "w").write(doc)
-        print("README.md: Budgets table updated", file=sys.stderr)
-    return 0
+    check = "--check" in sys.argv
+    if not check:
+        print(host_timings())
+    return readme_blocks.write_or_check("budgets", text.rstrip("\n") + "\n", check, "budgets", "tools/budgets.sh")
 
 
 if __name__ == "__main__":

@@ -13,9 +13,8 @@ import os
 import re
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import readme_blocks  # noqa: E402
-from readme_blocks import block  # noqa: E402
+import readme_blocks  # tools/, beside this file
+from readme_blocks import block
 
 
 def row(text, starts, what):
@@ -90,7 +89,7 @@ def table(doc):
 
 def main(argv):
     return readme_blocks.write_or_check("status", table(open(readme_blocks.README).read()), "--check" in argv,
-                                        "status")
+                                        "status", "tools/status.py")
 
 
 if __name__ == "__main__":

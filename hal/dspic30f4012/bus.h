@@ -65,6 +65,19 @@ inline bool wait_set(Flag<A, B>, uint32_t polls) {
   }
   return false;
 }
+// Waits until `flag` reads `level`, timed by Clock's 1 ms tick rather than
+// by the loop's speed: false once more than `over_ms` whole ticks have
+// passed since the wait began (over_ms to over_ms + 1 ms). `poll_cap`
+// ends it should the tick have stopped.
+template <class Bus, class Clock, uint16_t A, uint8_t B>
+inline bool wait_level_ms(Flag<A, B>, bool level, uint16_t over_ms, uint32_t poll_cap) {
+  const uint16_t start = Clock::now_ms_low();
+  for (uint32_t i = 0; i < poll_cap; ++i) {
+    if (is_set<Bus>(Flag<A, B>{}) == level) return true;
+    if (static_cast<uint16_t>(Clock::now_ms_low() - start) > over_ms) break;
+  }
+  return false;
+}
 
 // Replaces a field of `width` bits at `position`.
 template <class Bus>

@@ -51,15 +51,7 @@ class DataEeprom {
     Bus::write(sfr::NVMADR, offset(word_index));
     Bus::write(sfr::NVMCON, nvmcon);
     Bus::nvm_unlock_and_write();
-    const uint16_t start = Clock::now_ms_low();
-    bool done = false;
-    for (uint32_t i = 0; i < kOperationPollCap && !done; ++i) {
-      if (!is_set<Bus>(flag::WR)) {
-        done = true;
-      } else if (static_cast<uint16_t>(Clock::now_ms_low() - start) > kOperationBudgetMs) {
-        break;
-      }
-    }
+    const bool done = wait_level_ms<Bus, Clock>(flag::WR, false, kOperationBudgetMs, kOperationPollCap);
     const bool error = is_set<Bus>(flag::WRERR);
     clear<Bus>(flag::WREN);
     return done && !error;

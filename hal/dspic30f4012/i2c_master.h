@@ -57,7 +57,8 @@ class I2cMaster {
     if (scl_stuck_ && static_cast<uint16_t>(now - stuck_since_ms_) < kStuckRetryMs) {
       return compass::port::I2cError::kBusStuck;
     }
-    scl_stuck_ = !scl_rises(now);
+    // SCL high, or rising within kSclWaitMs (1 to 2 ms by the tick).
+    scl_stuck_ = !wait_level_ms<Bus, Clock>(flag::SCL_PIN, true, kSclWaitMs - 1u, kEventPolls);
     if (scl_stuck_) {
       stuck_since_ms_ = now;
       return compass::port::I2cError::kBusStuck;
@@ -95,16 +96,6 @@ class I2cMaster {
   static uint16_t recoveries() { return recoveries_; }
 
  private:
-  // Whether SCL is high, or rises within kSclWaitMs of `start` (timed by
-  // the tick; the poll cap only ends the loop if the tick stopped).
-  static bool scl_rises(uint16_t start) {
-    for (uint32_t i = 0; i < kEventPolls; ++i) {
-      if (is_set<Bus>(flag::SCL_PIN)) return true;
-      if (static_cast<uint16_t>(Clock::now_ms_low() - start) >= kSclWaitMs) break;
-    }
-    return false;
-  }
-
   static compass::port::I2cError transaction(uint8_t address7, uint8_t first, uint8_t* out,
                                    uint8_t count) {
     compass::port::I2cError e = start(flag::SEN);

@@ -34,12 +34,12 @@ class Tick {
     low_.store(lo);
   }
 
-  // Milliseconds since init. The tick may land between the two halves'
-  // reads; reading high, low, high again and retrying when high moved gives
-  // a consistent pair (the tick comes once per ms, so one retry suffices).
   // The count's low 16 bits, one read: for intervals under 65 s.
   static uint16_t now_ms_low() { return low_.load(); }
 
+  // Milliseconds since init. The tick may land between the two halves'
+  // reads; reading high, low, high again and retrying when high moved gives
+  // a consistent pair (the tick comes once per ms, so one retry suffices).
   static uint32_t now_ms() {
     uint16_t hi = high_.load();
     uint16_t lo = low_.load();

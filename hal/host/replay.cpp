@@ -1,7 +1,7 @@
-#include <cstdio>
-#include <cstdlib>
 #include "replay.h"
 
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "clock_config.h"
@@ -75,19 +75,22 @@ void StreamPlayer::attach(Mcu& mcu) {
   };
 }
 
+void ReceiveLine::put(Mcu& mcu, uint8_t c, uint64_t not_before) {
+  free_at_ = (free_at_ > not_before ? free_at_ : not_before) + mcu.uart_char_cycles();
+  mcu.uart_inject(free_at_, c);  // the character's stop bit ends here
+}
+
+void ReceiveLine::put_line(Mcu& mcu, const std::string& bytes, uint64_t not_before) {
+  for (char c : bytes + "\r\n") put(mcu, static_cast<uint8_t>(c), not_before);
+}
+
+uint64_t rx_line_cycle(const Mcu& mcu, const RxLine& line, uint32_t t0_ms) {
+  return mcu.ms_to_cycles(line.t_ms > t0_ms ? line.t_ms - t0_ms : 0);
+}
+
 void inject_rx(Mcu& mcu, const std::vector<RxLine>& lines, uint32_t t0_ms) {
-  const uint64_t char_cycles = mcu.uart_char_cycles();
-  uint64_t free_at = 0;
-  for (const RxLine& line : lines) {
-    const uint64_t at = mcu.ms_to_cycles(line.t_ms > t0_ms ? line.t_ms - t0_ms : 0);
-    uint64_t start = at > free_at ? at : free_at;
-    const std::string bytes = line.bytes + "\r\n";
-    for (char c : bytes) {
-      start += char_cycles;  // the character's stop bit ends here
-      mcu.uart_inject(start, static_cast<uint8_t>(c));
-    }
-    free_at = start;
-  }
+  ReceiveLine rx;
+  for (const RxLine& line : lines) rx.put_line(mcu, line.bytes, rx_line_cycle(mcu, line, t0_ms));
 }
 
 bool power_up_with_saved_settings(const compass::Settings& settings) {

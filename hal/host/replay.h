@@ -51,9 +51,24 @@ class StreamPlayer {
   size_t hint_ = 0;
 };
 
-// Puts each line's bytes, then CR LF, on UART1's receive pin at the UART's
-// baud, from the line's time on the stream's clock (t0 = the stream's first
-// row) or after the previous line's last byte, whichever is later.
+// UART1's receive pin as one wire: each character takes one character time
+// at the UART's baud, from `not_before` or from the end of the character
+// before it, whichever is later, so that what several talkers put on it
+// goes in order and never overlaps.
+class ReceiveLine {
+ public:
+  void put(Mcu& mcu, uint8_t c, uint64_t not_before);
+  void put_line(Mcu& mcu, const std::string& bytes, uint64_t not_before);  // then CR LF
+
+ private:
+  uint64_t free_at_ = 0;
+};
+
+// A script line's time on the model's clock: its t_ms on the stream's
+// clock (t0 = the stream's first row), and a time before t0 at once.
+uint64_t rx_line_cycle(const Mcu& mcu, const RxLine& line, uint32_t t0_ms);
+
+// Puts each line, then CR LF, on the receive line from its time.
 void inject_rx(Mcu& mcu, const std::vector<RxLine>& lines, uint32_t t0_ms);
 
 struct TraceRow {

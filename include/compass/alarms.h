@@ -1,8 +1,8 @@
 // The compass's alarms and when each is announced with ALR: at once when it
 // changes or is acknowledged, but a change no sooner than kAlarmChangeMinMs
 // after the last change announced (a condition that flips faster goes out
-// once a second, as it then is),
-// and every kAlarmRepeatMs while it stays active. A cleared alarm is
+// once a second, as it then is), and every kAlarmRepeatMs while it stays
+// active. A cleared alarm is
 // announced once, with condition V, and then no more (IEC 61162-1). Each
 // alarm's condition has one owner, AlarmMonitor, so that it cannot flip
 // within a cycle.

@@ -37,8 +37,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tools", "streams"))
 sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.dirname(HERE))
 import commissioning  # noqa: E402
 import metrics  # noqa: E402
+import readme_blocks  # noqa: E402
 import sea_suite  # noqa: E402
 import ship_motion  # noqa: E402
 
@@ -440,12 +442,6 @@ def plots(bench_series, sea_series):
     plt.close(fig)
 
 
-def replace_between(doc, begin, end, text):
-    if begin in doc and end in doc:
-        return doc[:doc.index(begin) + len(begin)] + "\n" + text + doc[doc.index(end):]
-    return doc
-
-
 def main():
     check_only = "--check" in sys.argv
     os.makedirs(OUT, exist_ok=True)
@@ -468,10 +464,9 @@ def main():
         f.write(report_bench + "\n" + report_sea + "\n" + report_commissioning + "\n" + report_rot)
     readme = os.path.join(ROOT, "README.md")
     doc = open(readme).read()
-    doc = replace_between(doc, "<!-- eval:begin -->", "<!-- eval:end -->", report_bench)
-    doc = replace_between(doc, "<!-- sea:begin -->", "<!-- sea:end -->", report_sea)
-    doc = replace_between(doc, "<!-- commissioning:begin -->", "<!-- commissioning:end -->", report_commissioning)
-    doc = replace_between(doc, "<!-- rot:begin -->", "<!-- rot:end -->", report_rot)
+    for name, text in (("eval", report_bench), ("sea", report_sea), ("commissioning", report_commissioning),
+                       ("rot", report_rot)):
+        doc = readme_blocks.replace(doc, name, text)
     open(readme, "w").write(doc)
     plots(bench_series, sea_series)
     return 1 if failed else 0

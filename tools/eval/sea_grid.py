@@ -25,8 +25,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
-sys.path.insert(0, os.path.join(ROOT, "tools"))
-import evaluate  # noqa: E402
+import evaluate  # noqa: E402  (it puts tools/ on the path too)
 import readme_blocks  # noqa: E402
 import metrics  # noqa: E402
 import sea_suite  # noqa: E402
@@ -140,7 +139,7 @@ def main(argv):
     extra = [(whats[k], results[k]) for k in ("irregular", "turn_plus3", "turn_minus3")]
     text = chart(results, extra)
     print(text)
-    status = readme_blocks.write_or_check("seagrid", text, check, "sea_grid")
+    status = readme_blocks.write_or_check("seagrid", text, check, "sea_grid", "tools/eval/sea_grid.py")
     if status != 0 or check:
         return status
     # The status table quotes the chart.

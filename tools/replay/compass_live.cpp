@@ -214,8 +214,8 @@ int main(int argc, char** argv) {
   host::target::restart_after_reset();
 
   const auto t0 = std::chrono::steady_clock::now();
-  size_t sent = 0;
-  uint64_t rx_free = 0;  // when the receive line is free for the next character
+  std::string unsent;
+  host::ReceiveLine rx;  // the device's bytes and the script's lines share it
   const uint32_t t0_ms = rows.front().t_ms;
   size_t next_script = 0;
   bool device_mid_line = false;  // the device has sent part of a line
@@ -234,30 +234,25 @@ int main(int argc, char** argv) {
       }
       mcu.advance_to(mcu.now() + pass);
     }
-    const auto& wire = mcu.uart_wire();
-    for (; sent < wire.size(); ++sent) {
-      const char c = static_cast<char>(wire[sent].value);
-      if (write(fd, &c, 1) != 1) break;  // nobody listening: the byte is gone, as on a wire
+    // Taken from the model as sent, and kept only until the device takes
+    // them (a write refused now is tried again on the next pass), so that a
+    // long session's memory stays flat while someone reads.
+    mcu.take_uart_wire(unsent);
+    if (!unsent.empty()) {
+      const ssize_t w = write(fd, unsent.data(), unsent.size());
+      if (w > 0) unsent.erase(0, static_cast<size_t>(w));
     }
-    // In order, one character time each at the line's baud, from when the
-    // line is free.
-    const auto put = [&](uint8_t c) {
-      const uint64_t at = (rx_free > mcu.now() ? rx_free : mcu.now()) + mcu.uart_char_cycles();
-      mcu.uart_inject(at, c);
-      rx_free = at;
-    };
     char in[256];
     const ssize_t n = read(fd, in, sizeof in);
     for (ssize_t i = 0; i < n; ++i) {
-      put(static_cast<uint8_t>(in[i]));
+      rx.put(mcu, static_cast<uint8_t>(in[i]), mcu.now());
       device_mid_line = in[i] != '\n';
       device_last_byte = mcu.now();
     }
     if (device_mid_line && mcu.now() - device_last_byte > mcu.ms_to_cycles(1000)) device_mid_line = false;
     while (!device_mid_line && next_script < script.size() &&
-           mcu.ms_to_cycles(script[next_script].t_ms > t0_ms ? script[next_script].t_ms - t0_ms : 0) <= mcu.now()) {
-      for (char c : script[next_script].bytes + "\r\n") put(static_cast<uint8_t>(c));
-      ++next_script;
+           host::rx_line_cycle(mcu, script[next_script], t0_ms) <= mcu.now()) {
+      rx.put_line(mcu, script[next_script++].bytes, mcu.now());
     }
     if (!eeprom_path.empty() && mcu.eeprom != saved) {
       saved = mcu.eeprom;
