@@ -27,18 +27,6 @@ const char* mode_name(HeadingMode m) {
   return m == HeadingMode::kRaw ? "RAW" : (m == HeadingMode::kPaper ? "PAPER" : "VECTOR");
 }
 
-const char* reset_name(port::ResetCause c) {
-  switch (c) {
-    case port::ResetCause::kPowerOn: return "POR";
-    case port::ResetCause::kBrownOut: return "BOR";
-    case port::ResetCause::kWatchdog: return "WDT";
-    case port::ResetCause::kTrap: return "TRAP";
-    case port::ResetCause::kIllegalOpcode: return "IOPUW";
-    case port::ResetCause::kSoftware: return "SWR";
-    case port::ResetCause::kMclr: return "MCLR";
-  }
-  return "?";
-}
 
 const char* variation_source(Variation::Source s) {
   return s == Variation::Source::kRmc ? "RMC" : (s == Variation::Source::kHand ? "HAND" : "NONE");
@@ -105,6 +93,7 @@ void get_value(const SettingRow& row, uint8_t which, const CommandContext& c,
       return;
     case ValueKind::kResetCause:
       r.text_field(reset_name(c.reset_cause));
+      if (port::is_trap(c.reset_cause)) r.text_field(trap_name(c.reset_cause));
       return;
   }
 }
@@ -429,6 +418,16 @@ void calibration_progress_reply(nmea::SentenceBuilder& r, uint8_t sectors, int32
   r.text_field(hint);
   r.finish();
 }
+
+namespace {
+// In ResetCause's order: a cause's word, and for a trap its kind.
+constexpr const char* kResetWords[] = {"POR", "BOR",   "IOPUW", "SWR",     "MCLR", "WDT",
+                                       "OTHER", "OSC", "ADDRESS", "STACK", "MATH"};
+}  // namespace
+static_assert(sizeof kResetWords / sizeof kResetWords[0] == uint8_t(port::ResetCause::kTrapMath) + 1u,
+              "a word for every cause");
+const char* reset_name(port::ResetCause c) { return port::is_trap(c) ? "TRAP" : kResetWords[uint8_t(c)]; }
+const char* trap_name(port::ResetCause c) { return kResetWords[uint8_t(c)]; }
 
 CommandAction handle_line(const char* line, uint8_t length, CommandContext& c,
                           nmea::SentenceBuilder& reply) {

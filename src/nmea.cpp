@@ -69,8 +69,10 @@ void SentenceBuilder::append_digits(char separator, uint32_t value, uint8_t digi
   put_unsigned(value, digits);
 }
 
-void SentenceBuilder::text_field(const char* text) {
-  put(',');
+void SentenceBuilder::text_field(const char* text) { append_text(',', text); }
+
+void SentenceBuilder::append_text(char separator, const char* text) {
+  put(separator);
   for (const char* p = text; *p != '\0'; ++p) {
     const char c = *p;
     const bool reserved = c == '$' || c == '*' || c == ',' || c == '!' || c == '\\' || c == '^' ||

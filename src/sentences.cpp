@@ -90,12 +90,13 @@ bool build_xdr(nmea::SentenceBuilder& b, bool valid, int32_t pitch_tenths, int32
   return b.finish();
 }
 
-bool build_txt(nmea::SentenceBuilder& b, const char* text) {
+bool build_txt(nmea::SentenceBuilder& b, const char* text, const char* word) {
   b.start(kTalker, "TXT");
   b.digits_field(1, 2);
   b.digits_field(1, 2);
   b.digits_field(1, 2);
   b.text_field(text);
+  if (word != nullptr) b.append_text(' ', word);
   return b.finish();
 }
 

@@ -17,15 +17,35 @@
 
 namespace dspic {
 
+// A trap's handler records its kind in two words that the start-up does
+// not clear (Bus::persistent): the kind under a magic high byte, and that
+// word's complement. The watchdog then resets the part, and the start-up
+// reads the record. RAM holds any pattern at power-up, but POR outranks it.
+constexpr uint16_t kTrapMagic = 0xA500;
+
+// The trap recorded before this reset, or kWatchdog when none was.
+constexpr compass::port::ResetCause recorded_trap(uint16_t word, uint16_t check) {
+  using compass::port::ResetCause;
+  // The magic and a trap's kind in one unsigned compare.
+  constexpr uint16_t kFirst = kTrapMagic | static_cast<uint8_t>(ResetCause::kTrap);
+  constexpr uint16_t kKinds = static_cast<uint8_t>(ResetCause::kTrapMath) - static_cast<uint8_t>(ResetCause::kTrap);
+  return check == static_cast<uint16_t>(~word) && static_cast<uint16_t>(word - kFirst) <= kKinds
+             ? static_cast<ResetCause>(word & 0xFFu)
+             : ResetCause::kWatchdog;
+}
+
 // RCON's reset flags as the port's cause. Where several are set the first
 // of POR, BOR, WDT, TRAP, IOPUW, SWR, MCLR is reported: a power-on sets
-// both POR and BOR, and MCLR is pulled low during every power-up.
-constexpr compass::port::ResetCause reset_cause(uint16_t rcon) {
+// both POR and BOR, and MCLR is pulled low during every power-up. A
+// watchdog reset after a recorded trap is that trap; a trap conflict
+// (TRAPR) is the trap recorded, or kTrap.
+constexpr compass::port::ResetCause reset_cause(uint16_t rcon,
+                                                compass::port::ResetCause trap = compass::port::ResetCause::kWatchdog) {
   using compass::port::ResetCause;
   return (rcon & mask(bit::POR))      ? ResetCause::kPowerOn
          : (rcon & mask(bit::BOR))    ? ResetCause::kBrownOut
-         : (rcon & mask(bit::WDTO))   ? ResetCause::kWatchdog
-         : (rcon & mask(bit::TRAPR))  ? ResetCause::kTrap
+         : (rcon & mask(bit::WDTO))   ? trap
+         : (rcon & mask(bit::TRAPR))  ? (trap == ResetCause::kWatchdog ? ResetCause::kTrap : trap)
          : (rcon & mask(bit::IOPUWR)) ? ResetCause::kIllegalOpcode
          : (rcon & mask(bit::SWR))    ? ResetCause::kSoftware
                                       : ResetCause::kMclr;
@@ -50,6 +70,9 @@ struct Board {
   static compass::port::ResetCause init(uint32_t baud) {
     const uint16_t rcon = Bus::read(sfr::RCON);
     Bus::write(sfr::RCON, 0);  // so the next reset's cause is its own
+    const uint16_t trap = Bus::persistent(0);
+    const compass::port::ResetCause recorded = recorded_trap(trap, Bus::persistent(1));
+    Bus::set_persistent(1, trap);  // spent: no word is its own complement
     Bus::write(sfr::IEC0, 0);
     Bus::write(sfr::IFS0, 0);
     set<Bus>(flag::NSTDIS);
@@ -57,7 +80,15 @@ struct Board {
     I2c::init();
     Pendulum::init();
     Serial::init(baud);
-    return reset_cause(rcon);
+    return reset_cause(rcon, recorded);
+  }
+
+  // A trap handler's one act before it halts (vectors.cpp): its kind,
+  // for the start-up after the watchdog's reset.
+  static void record_trap(compass::port::ResetCause kind) {
+    const uint16_t word = static_cast<uint16_t>(kTrapMagic | static_cast<uint8_t>(kind));
+    Bus::set_persistent(0, word);
+    Bus::set_persistent(1, static_cast<uint16_t>(~word));
   }
 
   // The RESET instruction: RCON.SWR then says why.

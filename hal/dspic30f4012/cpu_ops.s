@@ -43,4 +43,12 @@ _dspic_nvm_unlock_and_write:
 _dspic_reset:
         reset
 
+; target_bus.h's persistent words: .pbss is left alone by the start-up's
+; clearing of .bss, so a record survives a watchdog reset.
+        .section .pbss, persist
+        .global _dspic_persistent
+        .align  2
+_dspic_persistent:
+        .space  4
+
         .end

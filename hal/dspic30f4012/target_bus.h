@@ -14,6 +14,8 @@ uint16_t dspic_tblrdl(uint16_t page, uint16_t offset);
 void dspic_tblwtl(uint16_t page, uint16_t offset, uint16_t value);
 void dspic_nvm_unlock_and_write(void);
 void dspic_reset(void);
+// Two words in .pbss (cpu_ops.s), which the start-up code does not clear.
+extern volatile uint16_t dspic_persistent[2];
 }
 
 namespace dspic {
@@ -60,6 +62,9 @@ struct TargetBus {
   }
   static void nvm_unlock_and_write() { dspic_nvm_unlock_and_write(); }
   static void software_reset() { dspic_reset(); }
+  // RAM that survives a reset other than power-on (board.h's trap record).
+  static uint16_t persistent(uint8_t i) { return dspic_persistent[i & 1u]; }
+  static void set_persistent(uint8_t i, uint16_t value) { dspic_persistent[i & 1u] = value; }
 };
 
 }  // namespace dspic

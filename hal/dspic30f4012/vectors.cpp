@@ -15,18 +15,22 @@ DSPIC_ISR void _U1TXInterrupt(void) { TargetBoard::Serial::tx_isr(); }
 DSPIC_ISR void _U1RXInterrupt(void) { TargetBoard::Serial::rx_isr(); }
 
 // Traps (oscillator failure, address, stack and math errors) and any
-// unexpected vector: stop here without servicing the watchdog, which
-// resets the part within its 512 ms period; RCON.WDTO then tells why.
-// The loop's empty volatile asm is a side effect: C++ lets a compiler drop
-// a loop without one (clang does, leaving a handler that returns).
-#define DSPIC_HALT_FOR_WATCHDOG() \
-  for (;;) {                      \
-    __asm__ volatile("");         \
+// unexpected vector: record which (board.h, in the persistent words), then
+// stop here without servicing the watchdog, which resets the part within
+// its 512 ms period; RCON.WDTO and the record then tell why. The record is
+// two stores inline, no call: a stack error's handler must push no more
+// than its own entry does. The loop's empty volatile asm is a side effect:
+// C++ lets a compiler drop a loop without one (clang does, leaving a
+// handler that returns).
+#define DSPIC_HALT_FOR_WATCHDOG(kind)                            \
+  TargetBoard::record_trap(compass::port::ResetCause::kind);      \
+  for (;;) {                                                     \
+    __asm__ volatile("");                                        \
   }
-DSPIC_ISR void _OscillatorFail(void) { DSPIC_HALT_FOR_WATCHDOG(); }
-DSPIC_ISR void _AddressError(void) { DSPIC_HALT_FOR_WATCHDOG(); }
-DSPIC_ISR void _StackError(void) { DSPIC_HALT_FOR_WATCHDOG(); }
-DSPIC_ISR void _MathError(void) { DSPIC_HALT_FOR_WATCHDOG(); }
-DSPIC_ISR void _DefaultInterrupt(void) { DSPIC_HALT_FOR_WATCHDOG(); }
+DSPIC_ISR void _OscillatorFail(void) { DSPIC_HALT_FOR_WATCHDOG(kTrapOscillator); }
+DSPIC_ISR void _AddressError(void) { DSPIC_HALT_FOR_WATCHDOG(kTrapAddress); }
+DSPIC_ISR void _StackError(void) { DSPIC_HALT_FOR_WATCHDOG(kTrapStack); }
+DSPIC_ISR void _MathError(void) { DSPIC_HALT_FOR_WATCHDOG(kTrapMath); }
+DSPIC_ISR void _DefaultInterrupt(void) { DSPIC_HALT_FOR_WATCHDOG(kTrap); }
 
 }  // extern "C"

@@ -70,6 +70,10 @@ void calibration_progress_reply(nmea::SentenceBuilder& reply, uint8_t sectors, i
                                 const char* hint);
 // Builds $PKMZR,OK,<what> or $PKMZR,ERR,<field>,<reason>.
 void ok_reply(nmea::SentenceBuilder& reply, const char* what);
+// GET,RESET's word for a cause (POR ... MCLR, or TRAP), and a trap's kind
+// (OSC, ADDRESS, STACK, MATH or OTHER; asked of a trap only).
+const char* reset_name(port::ResetCause c);
+const char* trap_name(port::ResetCause c);
 void error_reply(nmea::SentenceBuilder& reply, const char* field, const char* reason);
 
 }  // namespace compass

@@ -118,7 +118,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     clear_state(static_cast<FirmwareState&>(*this));
     line_baud_ = settings_.baud;
     reset_cause_ = cause;
-    announce_reset_ = cause == port::ResetCause::kWatchdog || cause == port::ResetCause::kTrap;
+    announce_reset_ = port::announced(cause);
     chain_.configure(settings_);
     outputs_.configure(settings_, line_baud_);
   }
@@ -342,7 +342,10 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   }
 
   COMPASS_NOINLINE void announce_reset(nmea::SentenceBuilder& b) {
-    build_txt(b, reset_cause_ == port::ResetCause::kWatchdog ? "RESET WDT" : "RESET TRAP");
+    // RESET WDT, or RESET TRAP and the trap's kind.
+    const port::ResetCause c = reset_cause_;
+    const bool trap = port::is_trap(c);
+    build_txt(b, trap ? "RESET TRAP" : "RESET", trap ? trap_name(c) : reset_name(c));
     queue(b);
   }
 

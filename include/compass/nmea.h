@@ -33,6 +33,8 @@ class SentenceBuilder {
   // ",<text>": printable characters only; reserved ones (IEC 61162-1:
   // $ * , ! \ ^ ~ CR LF) become spaces.
   void text_field(const char* text);
+  // Appends `separator` and `text` within the current field, as text_field.
+  void append_text(char separator, const char* text);
   // Appends "*hh\r\n". False if the sentence did not fit in 82 characters;
   // the buffer then holds no sentence and must not be sent.
   bool finish();

@@ -50,7 +50,8 @@ bool build_alr(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs, uint16
 // down positive; null values when the tilt is not valid.
 bool build_xdr(nmea::SentenceBuilder& b, bool valid, int32_t pitch_tenths, int32_t roll_tenths);
 // TXT - text transmission, one sentence of one:  $HCTXT,01,01,01,c--c*hh
-bool build_txt(nmea::SentenceBuilder& b, const char* text);
+// The text is `text`, then `word` after a space if one is given.
+bool build_txt(nmea::SentenceBuilder& b, const char* text, const char* word = nullptr);
 
 // The longest each can be, for the bandwidth check: every field at its
 // widest ("359.9", a deviation of "45.0", a variation of "180.0", a rate of

@@ -53,8 +53,11 @@ struct SettingRow {
   uint8_t width;    // kInteger: 1 or 2 bytes
   bool is_signed;
   uint8_t decimals;
-  int32_t lo, hi;   // kInteger: the value's range, scaled
   uint8_t flags;
+  // The value's range, scaled: every range fits these (-8000 .. 60000), and
+  // 14 bytes a row, not 20, is 57 words of the dsPIC's flash.
+  int16_t lo;
+  uint16_t hi;
 };
 
 // The row for a name, or nullptr.

@@ -227,5 +227,36 @@ TEST(Commands, RmcGivesTheVariation) {
   EXPECT_FALSE(w.at(1500, 600000, false, 0).valid);
 }
 
+// GET,RESET in the layout README gives: the cause's word, and for a trap
+// TRAP and its kind as a field of its own.
+TEST(Commands, GetResetNamesEachCauseAndATrapsKind) {
+  const struct {
+    port::ResetCause cause;
+    Fields answer;
+  } cases[] = {{port::ResetCause::kPowerOn, {"RESET", "POR"}},
+               {port::ResetCause::kBrownOut, {"RESET", "BOR"}},
+               {port::ResetCause::kWatchdog, {"RESET", "WDT"}},
+               {port::ResetCause::kIllegalOpcode, {"RESET", "IOPUW"}},
+               {port::ResetCause::kSoftware, {"RESET", "SWR"}},
+               {port::ResetCause::kMclr, {"RESET", "MCLR"}},
+               {port::ResetCause::kTrap, {"RESET", "TRAP", "OTHER"}},
+               {port::ResetCause::kTrapOscillator, {"RESET", "TRAP", "OSC"}},
+               {port::ResetCause::kTrapAddress, {"RESET", "TRAP", "ADDRESS"}},
+               {port::ResetCause::kTrapStack, {"RESET", "TRAP", "STACK"}},
+               {port::ResetCause::kTrapMath, {"RESET", "TRAP", "MATH"}}};
+  for (const auto& k : cases) {
+    Settings s = kDefaultSettings;
+    Variation v;
+    ShipSpeed speed;
+    Utc utc;
+    Protection protection;
+    CommandContext c{s, v, speed, utc, protection, false, k.cause, 0, 0, s.baud, {}};
+    nmea::SentenceBuilder r;
+    const std::string line = testsupport::with_checksum("PKMZC,GET,RESET");
+    handle_line(line.data(), static_cast<uint8_t>(line.size()), c, r);
+    EXPECT_EQ(fields(std::string(r.data(), r.size())), k.answer);
+  }
+}
+
 }  // namespace
 }  // namespace compass

@@ -11,8 +11,14 @@ no mock of the unit (ctest Tool.*).
   the verdict and the 18 sectors of compass-replay --calibrate-first-ms on
   the same stream, DEV fitted, the card drawn, SAVE, and the heading after
   it within 0.1 deg of the replay's;
-- info after it: calibrated, the card, the line speed, the reset cause.
+- info after it: calibrated, the card, the line speed, the reset cause;
+- pendulum on a unit whose pendulum the generator releases (FN 1.2 Hz,
+  ZETA 0.5): refused at 4800 baud and with ARM set, naming what is missing;
+  then at 38400 it gives FN and ZETA back (as pendulum_decay_test.py's
+  bounds), puts the sentences back as they were, and the unit holds the
+  values it set and saved.
 """
+import json
 import os
 import re
 import subprocess
@@ -105,7 +111,7 @@ class OnCompassLive(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.live.terminate()
-        cls.live.wait(timeout=10)
+        cls.live.communicate(timeout=10)
         cls.dir.cleanup()
 
     def test_1_calibrate_as_the_replay_does(self):
@@ -168,6 +174,80 @@ class OnCompassLive(unittest.TestCase):
         p = tool("--port", self.pty, "send", "PKMZC,GET,BOGUS")
         self.assertEqual(p.returncode, 4, p.stderr)
         self.assertIn("$PKMZR,ERR,NAME,UNKNOWN*", p.stderr)
+
+
+class Pendulum(unittest.TestCase):
+    """A bench unit: level, still, its pendulum held 10 deg off in roll and
+    let go at 20 s of the stream (tools/streams/ship_motion.py)."""
+
+    FN, ZETA, RELEASE_S = 1.2, 0.5, 20.0
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory()
+        cfg = {"seed": 4, "duration_s": 50.0, "row_ms": 10, "pendulum": "dynamic", "pendulum_fn_hz": cls.FN,
+               "pendulum_zeta": cls.ZETA, "pendulum_release": [cls.RELEASE_S, 0.0, 10.0], "pot_noise": 1.2,
+               "heading0_deg": 40.0}
+        scenario, stream = os.path.join(cls.dir.name, "release.json"), os.path.join(cls.dir.name, "release.csv")
+        with open(scenario, "w") as f:
+            json.dump(cfg, f)
+        subprocess.run([sys.executable, os.path.join(ROOT, "tools", "streams", "ship_motion.py"), scenario, stream],
+                       check=True)
+        cls.live = subprocess.Popen([LIVE, "--pty", "--seconds", "0", "--eeprom",
+                                     os.path.join(cls.dir.name, "unit.eeprom"), stream],
+                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        first = cls.live.stdout.readline()
+        assert first.startswith("compass-live: pty "), first
+        cls.pty = first.split()[-1]
+        cls.started = time.monotonic()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.live.terminate()
+        cls.live.communicate(timeout=10)
+        cls.dir.cleanup()
+
+    def test_the_release_test_through_the_tool(self):
+        log = os.path.join(self.dir.name, "pendulum.log")
+        # At 4800 baud: refused, saying so, with nothing changed.
+        p = tool("--port", self.pty, "pendulum", "--seconds", "1", "--log", log)
+        self.assertEqual(p.returncode, 7, p.stdout + p.stderr)
+        self.assertIn("38400 baud (it is at 4800", p.stderr)
+        p = tool("--port", self.pty, "send", "PKMZC,UNLOCK", "PKMZC,SET,ARM,Z,4.0", "PKMZC,SET,BAUD,38400",
+                 "PKMZC,SAVE")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        time.sleep(1.0)  # the save's words
+        p = tool("--port", self.pty, "send", "PKMZC,UNLOCK", "PKMZC,REBOOT")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        time.sleep(1.0)
+        p = tool("--port", self.pty, "--baud", "38400", "pendulum", "--seconds", "1", "--log", log)
+        self.assertEqual(p.returncode, 7, p.stdout + p.stderr)
+        self.assertIn("ARM clear (it is 0.0,0.0,4.0 m", p.stderr)
+        p = tool("--port", self.pty, "--baud", "38400", "send", "PKMZC,UNLOCK", "PKMZC,SET,ARM,Z,0.0")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertLess(time.monotonic() - self.started, self.RELEASE_S - 4.0, "too slow to log the release")
+        # The release at 20 s, logged from before it to 15 s after.
+        p = tool("--port", self.pty, "--baud", "38400", "pendulum", "--seconds",
+                 f"{self.RELEASE_S + 15.0 - (time.monotonic() - self.started):.0f}", "--yes", "--log", log)
+        print(p.stdout)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        m = re.search(r"FN ([\d.]+) Hz, ZETA ([\d.]+)", p.stdout)
+        self.assertIsNotNone(m, p.stdout)
+        fn, zeta = float(m.group(1)), float(m.group(2))
+        self.assertAlmostEqual(fn, self.FN, delta=0.02 * self.FN)
+        self.assertAlmostEqual(zeta, self.ZETA, delta=0.03)
+        self.assertRegex(p.stdout, r"(?m)^roll: released")
+        self.assertIn("sentences put back: HDT 1000, THS 1000, ROT 2000, XDR 0", p.stdout)
+        self.assertIn("saved", p.stdout)
+        with open(log) as f:
+            self.assertGreater(sum(1 for ln in f if "XDR" in ln), 500)
+        p = tool("--port", self.pty, "--baud", "38400", "send", "PKMZC,GET,SENT,XDR", "PKMZC,GET,SENT,HDT",
+                 "PKMZC,GET,PEND,FN", "PKMZC,GET,PEND,ZETA")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn(f"$PKMZR,SENT,XDR,0*", p.stdout)
+        self.assertIn(f"$PKMZR,SENT,HDT,1000*", p.stdout)
+        self.assertIn(f"PKMZR,PEND,FN,{fn:.2f}*", p.stdout)
+        self.assertIn(f"PKMZR,PEND,ZETA,{zeta:.2f}*", p.stdout)
 
 
 if __name__ == "__main__":

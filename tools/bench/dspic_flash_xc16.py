@@ -396,7 +396,7 @@ def measure(tools, level, work):
             functions[name] = (functions.get(name, (0, who))[0] + words, who)
         elif section.startswith(".const"):
             const += size // 2
-        elif re.match(r"\.n?(data|bss)", section):
+        elif re.match(r"\.n?(data|bss)|\.pbss", section):
             ram += size
     dinit = output_section(mapfile, ".dinit") // 2
     code = sum(groups.values())

@@ -60,6 +60,11 @@ void Mcu::software_reset_now() {
   watchdog_.clear(clock_.now);
 }
 
+void Mcu::watchdog_reset_now() {
+  software_reset_now();
+  regs_.at(sfr::RCON) = mask(bit::WDTO);
+}
+
 // ---------------------------------------------------------------- time
 
 void Mcu::charge_access() {
@@ -161,6 +166,8 @@ void ModelBus::table_write(uint16_t page, uint16_t offset, uint16_t value) {
 }
 void ModelBus::nvm_unlock_and_write() { Mcu::instance().nvm_unlock_and_write(); }
 void ModelBus::software_reset() { Mcu::instance().software_reset(); }
+uint16_t ModelBus::persistent(uint8_t i) { return Mcu::instance().persistent[i & 1u]; }
+void ModelBus::set_persistent(uint8_t i, uint16_t value) { Mcu::instance().persistent[i & 1u] = value; }
 void model_attach_isr(uint8_t source, IsrHandler handler) {
   Mcu::instance().attach_isr(source, handler);
 }

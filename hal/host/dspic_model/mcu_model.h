@@ -41,6 +41,11 @@ class Mcu {
   // What a RESET instruction leaves: registers reset, RCON.SWR set, the
   // EEPROM and the world (slave, analog inputs, RX line) kept.
   void software_reset_now();
+  // What the watchdog's timeout leaves: as software_reset_now, RCON.WDTO set.
+  void watchdog_reset_now();
+  // The persistent RAM (target_bus.h's .pbss words): kept by every reset,
+  // and by power_on too, as the worst case of RAM's pattern at power-up.
+  uint16_t persistent[2] = {0, 0};
 
   uint64_t now() const { return clock_.now; }
   uint64_t ms_to_cycles(uint64_t ms) const;

@@ -23,6 +23,8 @@ struct ModelBus {
   static void table_write(uint16_t page, uint16_t offset, uint16_t value);
   static void nvm_unlock_and_write();
   static void software_reset();
+  static uint16_t persistent(uint8_t i);
+  static void set_persistent(uint8_t i, uint16_t value);
 };
 
 // The model calls `handler` when IFS0 and IEC0 both have bit `source` set,

@@ -35,6 +35,9 @@ uint16_t i2c_recoveries();
 // model's EEPROM, and after the model's software reset (the host calls
 // Mcu::software_reset_now when Mcu::reset_requested).
 compass::port::ResetCause restart_after_reset();
+// A trap handler's record (Board::record_trap, as vectors.cpp calls it
+// before halting for the watchdog).
+void record_trap(compass::port::ResetCause kind);
 
 // Calibration through the firmware (Firmware::start_calibration ...).
 void start_calibration();

@@ -2,6 +2,8 @@
 // register model. Compiled with the firmware's flags (C++14, freestanding,
 // no exceptions or RTTI), so compass-replay runs the code that is flashed
 // with only the Bus swapped.
+#include <new>
+
 #include "board.h"
 #include "compass/firmware.h"
 #include "compass/persistence.h"
@@ -32,11 +34,25 @@ compass::port::ResetCause start(const compass::Settings& settings, uint32_t baud
   return cause;
 }
 
+// What a reset leaves of RAM once the start-up code has run: .bss cleared
+// and the objects constructed again. The firmware's object is most of it;
+// the drivers' own state is set again by their init(). Only the Bus's
+// persistent words go through.
+void clear_ram() {
+  firmware.~Firmware();
+  uint8_t* bytes = reinterpret_cast<uint8_t*>(&firmware);
+  for (size_t i = 0; i < sizeof firmware; ++i) bytes[i] = 0;
+  new (&firmware) compass::Firmware<ModelBoard>();
+}
+
 compass::port::ResetCause restart_after_reset() {
   // main.cpp's start-up itself (Board::start), on the model.
+  clear_ram();
   attach_handlers();
   return ModelBoard::start(firmware);
 }
+
+void record_trap(compass::port::ResetCause kind) { ModelBoard::record_trap(kind); }
 
 
 void loop_once() { ModelBoard::loop_once(firmware); }

@@ -34,17 +34,26 @@
 namespace compass {
 namespace port {
 
-// Why the part last reset, as the board reads it (dsPIC: RCON). When
-// several causes are flagged, the board reports the first in this order.
+// Why the part last reset, as the board reads it (dsPIC: RCON and a
+// trap's record; board.h says which wins when several are flagged).
 enum class ResetCause : uint8_t {
   kPowerOn = 0,
   kBrownOut,
-  kWatchdog,
-  kTrap,
   kIllegalOpcode,  // or an uninitialised W register used as a pointer
   kSoftware,
   kMclr,
+  // Those announced in a TXT at start-up, last: the watchdog's; a trap
+  // whose handler named it before the watchdog reset the part, and kTrap
+  // for any other (a trap conflict).
+  kWatchdog,
+  kTrap,
+  kTrapOscillator,
+  kTrapAddress,
+  kTrapStack,
+  kTrapMath,
 };
+constexpr bool is_trap(ResetCause c) { return c >= ResetCause::kTrap; }
+constexpr bool announced(ResetCause c) { return c >= ResetCause::kWatchdog; }
 
 namespace detect {
 using detect::declval;

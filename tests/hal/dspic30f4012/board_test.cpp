@@ -1,4 +1,5 @@
 // Start-up, the tick, interrupt priorities and the watchdog.
+#include "board.h"
 #include "nmea_check.h"
 #include "port_fixture.h"
 
@@ -109,11 +110,92 @@ TEST_F(BoardTest, AWatchdogOrTrapResetIsAnnouncedOnceInATxt) {
   const std::string trap = start_after(mask(bit::TRAPR));
   const std::string mclr = start_after(mask(bit::EXTR));
   const std::string txt_wdt = "$HCTXT,01,01,01,RESET WDT*";
-  const std::string txt_trap = "$HCTXT,01,01,01,RESET TRAP*";
+  const std::string txt_trap = "$HCTXT,01,01,01,RESET TRAP OTHER*";  // a conflict: no handler named it
   ASSERT_NE(wdt.find(txt_wdt), std::string::npos) << wdt.substr(0, 200);
   EXPECT_EQ(wdt.find(txt_wdt, wdt.find(txt_wdt) + 1), std::string::npos);  // once
   EXPECT_NE(trap.find(txt_trap), std::string::npos);
   EXPECT_EQ(mclr.find("$HCTXT"), std::string::npos);
+}
+
+// A trap's handler records its kind (Board::record_trap, the one act of
+// vectors.cpp's handlers before they halt); the watchdog's reset follows,
+// and the start-up names the trap. The model's reset clears the firmware's
+// RAM (target_instance.cpp), so only the persistent words carry it.
+std::string after_trap(compass::port::ResetCause kind, bool power_cycle = false) {
+  host::Mcu& m = host::Mcu::instance();
+  m.power_on(true);
+  m.slave.set_reading(2221, -742, 670);
+  host::target::start(compass::kDefaultSettings, kBaudIec61162_1);
+  for (int i = 0; i < 400; ++i) {  // 0.1 s of running before the trap
+    host::target::loop_once();
+    m.advance_to(m.now() + kFcy / 4000);
+  }
+  host::target::record_trap(kind);
+  if (power_cycle) {
+    m.power_on(false);  // the record is still in RAM: POR outranks it
+  } else {
+    m.watchdog_reset_now();
+  }
+  host::target::restart_after_reset();
+  const std::string line = testsupport::with_checksum("PKMZC,GET,RESET") + "\r\n";
+  uint64_t t = m.now();
+  for (char c : line) m.uart_inject(t += kFcy / 4800, static_cast<uint8_t>(c));
+  for (int i = 0; i < 2000; ++i) {  // 0.5 s
+    host::target::loop_once();
+    m.advance_to(m.now() + kFcy / 4000);
+  }
+  return wire_text();
+}
+
+TEST_F(BoardTest, ATrapIsNamedAfterTheWatchdogsReset) {
+  using compass::port::ResetCause;
+  const struct {
+    ResetCause kind;
+    const char* name;
+  } kTraps[] = {{ResetCause::kTrapOscillator, "OSC"},
+                {ResetCause::kTrapAddress, "ADDRESS"},
+                {ResetCause::kTrapStack, "STACK"},
+                {ResetCause::kTrapMath, "MATH"},
+                {ResetCause::kTrap, "OTHER"}};  // _DefaultInterrupt
+  for (const auto& trap : kTraps) {
+    const std::string wire = after_trap(trap.kind);
+    const std::string reply = std::string("$PKMZR,RESET,TRAP,") + trap.name + "*";
+    const std::string txt = std::string("$HCTXT,01,01,01,RESET TRAP ") + trap.name + "*";
+    EXPECT_NE(wire.find(reply), std::string::npos) << trap.name << ": " << wire.substr(0, 300);
+    EXPECT_NE(wire.find(txt), std::string::npos) << trap.name;
+    EXPECT_EQ(wire.find(txt, wire.find(txt) + 1), std::string::npos) << trap.name;  // once
+  }
+}
+
+TEST_F(BoardTest, ATrapRecordIsSpentByTheStartUpAndOutrankedByAPowerOn) {
+  using compass::port::ResetCause;
+  // Power lost after the record (RAM may keep any pattern): a power-on.
+  const std::string power = after_trap(ResetCause::kTrapMath, true);
+  EXPECT_NE(power.find("$PKMZR,RESET,POR*"), std::string::npos) << power.substr(0, 300);
+  EXPECT_EQ(power.find("$HCTXT"), std::string::npos);
+  // A trap's reset, then a plain watchdog reset: the second is WDT.
+  (void)after_trap(ResetCause::kTrapAddress);
+  host::Mcu& m = host::Mcu::instance();
+  m.watchdog_reset_now();
+  EXPECT_EQ(host::target::restart_after_reset(), ResetCause::kWatchdog);
+}
+
+TEST(ResetCause, ARecordIsTakenOnlyWithItsMagicAndComplement) {
+  using compass::port::ResetCause;
+  const uint16_t word = kTrapMagic | uint16_t(ResetCause::kTrapStack);
+  EXPECT_EQ(recorded_trap(word, uint16_t(~word)), ResetCause::kTrapStack);
+  EXPECT_EQ(recorded_trap(word, word), ResetCause::kWatchdog);  // spent
+  EXPECT_EQ(recorded_trap(word ^ 0x0100u, uint16_t(~(word ^ 0x0100u))), ResetCause::kWatchdog);  // magic
+  const uint16_t not_trap = kTrapMagic | uint16_t(ResetCause::kSoftware);
+  EXPECT_EQ(recorded_trap(not_trap, uint16_t(~not_trap)), ResetCause::kWatchdog);
+  const uint16_t past = kTrapMagic | uint16_t(uint8_t(ResetCause::kTrapMath) + 1u);
+  EXPECT_EQ(recorded_trap(past, uint16_t(~past)), ResetCause::kWatchdog);
+  // WDTO with a record is the trap; TRAPR without one is kTrap; POR wins.
+  EXPECT_EQ(reset_cause(mask(bit::WDTO), ResetCause::kTrapMath), ResetCause::kTrapMath);
+  EXPECT_EQ(reset_cause(mask(bit::WDTO)), ResetCause::kWatchdog);
+  EXPECT_EQ(reset_cause(mask(bit::TRAPR)), ResetCause::kTrap);
+  EXPECT_EQ(reset_cause(mask(bit::TRAPR), ResetCause::kTrapAddress), ResetCause::kTrapAddress);
+  EXPECT_EQ(reset_cause(mask(bit::POR) | mask(bit::WDTO), ResetCause::kTrapMath), ResetCause::kPowerOn);
 }
 
 // SCL held low for good mid-run: the cycles go on at their rate, HDG goes
