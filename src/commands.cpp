@@ -1,8 +1,11 @@
 #include "compass/commands.h"
 
+#include "compass/alarms.h"
 #include "compass/fixed_point.h"
 #include "compass/nmea_fields.h"
+#include "compass/persistence.h"
 #include "compass/setting_table.h"
+#include "compass/version.h"
 
 namespace compass {
 namespace {
@@ -94,6 +97,16 @@ void get_value(const SettingRow& row, uint8_t which, const CommandContext& c,
     case ValueKind::kResetCause:
       r.text_field(reset_name(c.reset_cause));
       if (port::is_trap(c.reset_cause)) r.text_field(trap_name(c.reset_cause));
+      return;
+    case ValueKind::kVersion:
+      r.text_field(kFirmwareVersion);
+      r.digits_field(kSettingsLayoutVersion, 1);
+      return;
+    case ValueKind::kAlarms:
+      if (c.active_alarms == 0) r.text_field("NONE");
+      for (uint8_t i = 0; i < kAlarmCount; ++i) {
+        if (c.active_alarms & (1u << i)) r.digits_field(alarm_number(static_cast<Alarm>(i)), 3);
+      }
       return;
   }
 }
@@ -210,6 +223,8 @@ COMPASS_NOINLINE bool set_value(const SettingRow& row, uint8_t which, const Sent
       return set_calibration(row, in, first, copy, r);
     case ValueKind::kCalStatus:
     case ValueKind::kResetCause:
+    case ValueKind::kVersion:
+    case ValueKind::kAlarms:
       break;
   }
   error_reply(r, "VALUE", "RANGE");  // a value that does not parse

@@ -10,7 +10,14 @@ int32_t div_round(int32_t n, int32_t d) { return n >= 0 ? (n + d / 2) / d : -((-
 
 int64_t mul_wide(int32_t a, int32_t b) { return int64_t{a} * b; }
 
-int64_t div_round64(int64_t n, int64_t d) { return n >= 0 ? (n + d / 2) / d : -((-n + d / 2) / d); }
+// The magnitude divided unsigned: the signs are known, and a signed 64-bit
+// division is a second runtime helper beside the unsigned one.
+COMPASS_NOINLINE int64_t div_round64(int64_t n, int64_t d) {
+  const bool negative = n < 0;
+  const uint64_t m = negative ? 0u - static_cast<uint64_t>(n) : static_cast<uint64_t>(n);
+  const uint64_t q = (m + static_cast<uint64_t>(d) / 2u) / static_cast<uint64_t>(d);
+  return negative ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
+}
 
 int64_t div_round64_signed(int64_t n, int64_t d) {
   // One call, its arguments' signs chosen first.
@@ -18,7 +25,9 @@ int64_t div_round64_signed(int64_t n, int64_t d) {
   return div_round64(flip ? -n : n, flip ? -d : d);
 }
 
-int64_t div_floor64(int64_t n, int64_t d) { return n / d; }
+int64_t div_floor64(int64_t n, int64_t d) {
+  return static_cast<int64_t>(static_cast<uint64_t>(n) / static_cast<uint64_t>(d));
+}
 
 int32_t clamp32(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
 

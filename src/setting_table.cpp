@@ -51,6 +51,8 @@ constexpr SettingRow kRows[] = {
      sizeof(SensorCalibration), false, 0, kInst, 0, 0},
     {"CAL", Selector::kNone, ValueKind::kCalStatus, 0, 0, 0, false, 0, kGetOnly, 0, 0},
     {"RESET", Selector::kNone, ValueKind::kResetCause, 0, 0, 0, false, 0, kGetOnly, 0, 0},
+    {"VERSION", Selector::kNone, ValueKind::kVersion, 0, 0, 0, false, 0, kGetOnly, 0, 0},
+    {"ALARMS", Selector::kNone, ValueKind::kAlarms, 0, 0, 0, false, 0, kGetOnly, 0, 0},
 };
 constexpr uint8_t kRowCount = sizeof kRows / sizeof kRows[0];
 
@@ -170,6 +172,8 @@ FieldSpan field_span(const SettingRow& row, uint8_t which) {
     case ValueKind::kSpeed:
     case ValueKind::kCalStatus:
     case ValueKind::kResetCause:
+    case ValueKind::kVersion:
+    case ValueKind::kAlarms:
       return FieldSpan{0, 0};
     default:
       return FieldSpan{static_cast<uint8_t>(row.offset + which * row.stride), row.width};

@@ -37,6 +37,7 @@ class AlarmSet {
     }
   }
   bool active(Alarm a) const { return (active_ & mask(a)) != 0; }
+  uint8_t active_mask() const { return active_; }  // bit i: Alarm i
   bool acknowledged(Alarm a) const { return (acknowledged_ & mask(a)) != 0; }
   uint32_t changed_ms(Alarm a) const { return changed_ms_[static_cast<uint8_t>(a)]; }
 

@@ -49,6 +49,7 @@ struct CommandContext {
   Protection& protection;
   bool calibrating;
   port::ResetCause reset_cause;
+  uint8_t active_alarms;   // bit i: Alarm i is active (GET,ALARMS)
   uint32_t now_ms;
   uint32_t line_start_ms;  // when the line's '$' arrived
   uint32_t line_baud;      // the line as it is open (BAUD applies at the next start)

@@ -440,7 +440,8 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       return CommandAction::kNone;
     }
     CommandContext context{settings_, variation_, speed_, utc_,       protection_,
-                           calibrating(), reset_cause_, now, start_ms, line_baud_, ShipSentenceResult{}};
+                           calibrating(), reset_cause_, alarms_.active_mask(), now, start_ms, line_baud_,
+                           ShipSentenceResult{}};
     const CommandAction a = handle_line(line, n, context, reply);
     if (reply.size() != 0) queue(reply);
     if (a != CommandAction::kShipSentence) return a;

@@ -35,6 +35,8 @@ enum class ValueKind : uint8_t {
   kCalData,      // five values: offsets and Q16 gains, checked whole
   kCalStatus,    // GET only
   kResetCause,   // GET only
+  kVersion,      // GET only: the firmware's version and the settings' layout
+  kAlarms,       // GET only: the active alarms' numbers, or NONE
 };
 
 enum SettingFlags : uint8_t {

@@ -1,5 +1,8 @@
 // The command interface: every command answered, bad input changing nothing.
 #include "compass/commands.h"
+#include "compass/alarms.h"
+#include "compass/persistence.h"
+#include "compass/version.h"
 
 #include <gtest/gtest.h>
 
@@ -29,7 +32,7 @@ Outcome run(const std::string& line, Settings& s, Variation& v, uint32_t now = 0
   Utc utc;
   Protection protection;
   protection.unlock(now);
-  CommandContext c{s, v, speed, utc, protection, false, port::ResetCause::kPowerOn, now, now,
+  CommandContext c{s, v, speed, utc, protection, false, port::ResetCause::kPowerOn, 0, now, now,
                    line_baud != 0 ? line_baud : s.baud, {}};
   const CommandAction a = handle_line(line.data(), static_cast<uint8_t>(line.size()), c, r);
   return Outcome{a, std::string(r.data(), r.size())};
@@ -227,6 +230,21 @@ TEST(Commands, RmcGivesTheVariation) {
   EXPECT_FALSE(w.at(1500, 600000, false, 0).valid);
 }
 
+// The reply to one command on a unit at its defaults, locked, that reset
+// for `cause` and has the alarms `active_alarms` up.
+std::string reply_on_a_unit(const std::string& body, port::ResetCause cause, uint8_t active_alarms = 0) {
+  Settings s = kDefaultSettings;
+  Variation v;
+  ShipSpeed speed;
+  Utc utc;
+  Protection protection;
+  CommandContext c{s, v, speed, utc, protection, false, cause, active_alarms, 0, 0, s.baud, {}};
+  nmea::SentenceBuilder r;
+  const std::string line = with_checksum(body);
+  handle_line(line.data(), static_cast<uint8_t>(line.size()), c, r);
+  return std::string(r.data(), r.size());
+}
+
 // GET,RESET in the layout README gives: the cause's word, and for a trap
 // TRAP and its kind as a field of its own.
 TEST(Commands, GetResetNamesEachCauseAndATrapsKind) {
@@ -244,17 +262,31 @@ TEST(Commands, GetResetNamesEachCauseAndATrapsKind) {
                {port::ResetCause::kTrapAddress, {"RESET", "TRAP", "ADDRESS"}},
                {port::ResetCause::kTrapStack, {"RESET", "TRAP", "STACK"}},
                {port::ResetCause::kTrapMath, {"RESET", "TRAP", "MATH"}}};
+  for (const auto& k : cases) EXPECT_EQ(fields(reply_on_a_unit("PKMZC,GET,RESET", k.cause)), k.answer);
+}
+
+// GET,VERSION: the firmware's version and the layout its EEPROM copies
+// carry (the layout word's low byte, persistence.h); read-only.
+TEST(Commands, GetVersionAnswersTheFirmwareAndTheLayout) {
+  Settings s = kDefaultSettings;
+  Variation v;
+  EXPECT_EQ(fields(run(with_checksum("PKMZC,GET,VERSION"), s, v).reply),
+            (Fields{"VERSION", kFirmwareVersion, std::to_string(kLayoutWord & 0xFFu)}));
+  EXPECT_EQ(fields(run(with_checksum("PKMZC,SET,VERSION,1"), s, v).reply), (Fields{"ERR", "VERSION", "READONLY"}));
+}
+
+// GET,ALARMS: the active alarms' numbers in order (001 SENSOR LOST .. 004
+// NOT CALIBRATED), or NONE.
+TEST(Commands, GetAlarmsListsTheActiveOnesOrNone) {
+  const struct {
+    uint8_t active;
+    Fields answer;
+  } cases[] = {{0, {"ALARMS", "NONE"}},
+               {1u << uint8_t(Alarm::kCalibration), {"ALARMS", "004"}},
+               {(1u << uint8_t(Alarm::kFrontEndLost)) | (1u << uint8_t(Alarm::kCalibration)), {"ALARMS", "001", "004"}},
+               {0x0F, {"ALARMS", "001", "002", "003", "004"}}};
   for (const auto& k : cases) {
-    Settings s = kDefaultSettings;
-    Variation v;
-    ShipSpeed speed;
-    Utc utc;
-    Protection protection;
-    CommandContext c{s, v, speed, utc, protection, false, k.cause, 0, 0, s.baud, {}};
-    nmea::SentenceBuilder r;
-    const std::string line = testsupport::with_checksum("PKMZC,GET,RESET");
-    handle_line(line.data(), static_cast<uint8_t>(line.size()), c, r);
-    EXPECT_EQ(fields(std::string(r.data(), r.size())), k.answer);
+    EXPECT_EQ(fields(reply_on_a_unit("PKMZC,GET,ALARMS", port::ResetCause::kPowerOn, k.active)), k.answer);
   }
 }
 

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <iterator>
+#include <vector>
 
 namespace compass {
 namespace {
@@ -46,6 +48,40 @@ TEST(DivRound, RoundsHalvesAwayFromZeroLikeStdRound) {
     for (int32_t n = -20000; n <= 20000; ++n) {
       ASSERT_EQ(div_round(n, d), static_cast<int32_t>(std::round(double(n) / d)))
           << n << "/" << d;
+    }
+  }
+}
+
+// The 64-bit quotients against the host's own signed division and its
+// remainder: the quotient truncated, then one more away from zero when the
+// remainder is half the divisor or more (halves away from zero); and
+// div_floor64 against the truncated quotient (n >= 0).
+int64_t rounded_by_remainder(int64_t n, int64_t d) {
+  const int64_t q = n / d, r = n % d;
+  const uint64_t twice = 2u * static_cast<uint64_t>(r < 0 ? -r : r);
+  const uint64_t divisor = static_cast<uint64_t>(d < 0 ? -d : d);
+  return twice >= divisor ? q + (((n < 0) != (d < 0)) ? -1 : 1) : q;
+}
+
+TEST(DivRound64, RoundsHalvesAwayFromZeroOverTheRange) {
+  const int64_t divisors[] = {1, 2, 3, 7, 10, 1024, 1000003, int64_t{1} << 31, (int64_t{1} << 40) + 7};
+  const int64_t edges[] = {0, 1, -1, 2, -2, 5, -5, 999, -999, int64_t{1} << 40, -(int64_t{1} << 40),
+                           (int64_t{1} << 61) + 12345, -(int64_t{1} << 61) - 12345, (int64_t{1} << 62) - 1,
+                           -(int64_t{1} << 62) + 1};
+  uint64_t x = 0x243F6A8885A308D3ull;
+  for (int64_t d : divisors) {
+    std::vector<int64_t> ns(std::begin(edges), std::end(edges));
+    for (int i = 0; i < 2000; ++i) {
+      x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+      ns.push_back(static_cast<int64_t>(x) >> (i % 40 + 2));  // magnitudes from 2^61 down
+    }
+    for (int64_t k = -3; k <= 3; ++k) ns.push_back(k * d + (k < 0 ? -(d / 2) : d / 2));  // the halves
+    for (int64_t n : ns) {
+      EXPECT_EQ(div_round64(n, d), rounded_by_remainder(n, d)) << n << "/" << d;
+      EXPECT_EQ(div_round64_signed(n, -d), rounded_by_remainder(n, -d)) << n << "/-" << d;
+      if (n >= 0) {
+        EXPECT_EQ(div_floor64(n, d), n / d) << n << "/" << d;
+      }
     }
   }
 }

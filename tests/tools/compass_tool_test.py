@@ -94,14 +94,14 @@ class Errors(unittest.TestCase):
             os.close(slave)
 
 
-class OnCompassLive(unittest.TestCase):
-    """One blank unit: calibrated through the tool, then read back."""
+class LiveUnit(unittest.TestCase):
+    """compass-live on a blank unit (its EEPROM in a temporary file) playing
+    a stream, its pty in cls.pty, for the class's tests in order."""
 
     @classmethod
-    def setUpClass(cls):
-        cls.dir = tempfile.TemporaryDirectory()
-        eeprom = os.path.join(cls.dir.name, "unit.eeprom")
-        cls.live = subprocess.Popen([LIVE, "--pty", "--seconds", "0", "--eeprom", eeprom, "--rx", KIT_RX, KIT],
+    def start_live(cls, stream, *extra):
+        cls.live = subprocess.Popen([LIVE, "--pty", "--seconds", "0", "--eeprom",
+                                     os.path.join(cls.dir.name, "unit.eeprom"), *extra, stream],
                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         first = cls.live.stdout.readline()
         assert first.startswith("compass-live: pty "), first
@@ -113,6 +113,15 @@ class OnCompassLive(unittest.TestCase):
         cls.live.terminate()
         cls.live.communicate(timeout=10)
         cls.dir.cleanup()
+
+
+class OnCompassLive(LiveUnit):
+    """One blank unit: calibrated through the tool, then read back."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory()
+        cls.start_live(KIT, "--rx", KIT_RX)
 
     def test_1_calibrate_as_the_replay_does(self):
         png = os.path.join(self.dir.name, "card.png")
@@ -169,6 +178,10 @@ class OnCompassLive(unittest.TestCase):
         self.assertRegex(p.stdout, r"line speed \(baud\)\s+4800")
         self.assertRegex(p.stdout, r"reset cause\s+POR")
         self.assertRegex(p.stdout, r"ALIGN \(deg\)\s+-?\d+\.\d")
+        self.assertRegex(p.stdout, r"firmware, settings layout\s+\d+\.\d+\.\d+, layout \d+")
+        # Calibrated and saved: 004 is clear; the kit's stream has ended and
+        # held its last row, so the still pendulum raises 002 TILT FAULT.
+        self.assertRegex(p.stdout, r"alarms active\s+(none|002 TILT FAULT \((not )?acknowledged\))\n")
 
     def test_4_a_refusal_is_shown(self):
         p = tool("--port", self.pty, "send", "PKMZC,GET,BOGUS")
@@ -176,7 +189,7 @@ class OnCompassLive(unittest.TestCase):
         self.assertIn("$PKMZR,ERR,NAME,UNKNOWN*", p.stderr)
 
 
-class Pendulum(unittest.TestCase):
+class Pendulum(LiveUnit):
     """A bench unit: level, still, its pendulum held 10 deg off in roll and
     let go at 20 s of the stream (tools/streams/ship_motion.py)."""
 
@@ -193,19 +206,7 @@ class Pendulum(unittest.TestCase):
             json.dump(cfg, f)
         subprocess.run([sys.executable, os.path.join(ROOT, "tools", "streams", "ship_motion.py"), scenario, stream],
                        check=True)
-        cls.live = subprocess.Popen([LIVE, "--pty", "--seconds", "0", "--eeprom",
-                                     os.path.join(cls.dir.name, "unit.eeprom"), stream],
-                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        first = cls.live.stdout.readline()
-        assert first.startswith("compass-live: pty "), first
-        cls.pty = first.split()[-1]
-        cls.started = time.monotonic()
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.live.terminate()
-        cls.live.communicate(timeout=10)
-        cls.dir.cleanup()
+        cls.start_live(stream)
 
     def test_the_release_test_through_the_tool(self):
         log = os.path.join(self.dir.name, "pendulum.log")

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "compass/persistence.h"
+#include "compass/version.h"
 #include "nmea_check.h"
 
 namespace {
@@ -282,6 +284,25 @@ TEST(ReceiveLine, AnAcknowledgedAlarmIsSentAsAcknowledged) {
   }
   EXPECT_TRUE(before);
   EXPECT_TRUE(after);
+}
+
+// GET,ALARMS through the firmware: an uncalibrated unit in vector mode
+// has 004 active; in paper mode, which needs no calibration, none. And
+// GET,VERSION, the same whatever the mode.
+TEST(ReceiveLine, GetAlarmsAnswersWhatTheAlrSentencesSay) {
+  const std::vector<testsupport::Sentence> sent = run({{3000, "PKMZC,GET,ALARMS"}, {3300, "PKMZC,GET,VERSION"}});
+  bool alr_active = false;
+  for (const auto& s : sent) {
+    if (s.address == "HCALR" && s.fields.size() >= 3 && s.fields[1] == "004" && s.fields[2] == "A") alr_active = true;
+  }
+  EXPECT_TRUE(alr_active);
+  const std::vector<std::string> vector_mode = answers(sent);
+  ASSERT_EQ(vector_mode.size(), 2u);
+  EXPECT_EQ(vector_mode[0], "ALARMS,004");
+  EXPECT_EQ(vector_mode[1], std::string("VERSION,") + compass::kFirmwareVersion + "," +
+                                std::to_string(compass::kLayoutWord & 0xFFu));
+  EXPECT_EQ(answers({{3000, "PKMZC,GET,ALARMS"}, {3300, "PKMZC,GET,VERSION"}}, "--mode paper"),
+            (std::vector<std::string>{"ALARMS,NONE", vector_mode[1]}));
 }
 
 std::vector<std::string> progress(const std::string& stream) {
