@@ -1,12 +1,21 @@
 #include "compass/angle.h"
 
+#include "compass/fixed_point.h"
+
 namespace compass {
+
+namespace {
+int32_t far_wrap(int32_t a) {
+  const int32_t r = remainder(a, kCentidegPerTurn);
+  return r < 0 ? r + kCentidegPerTurn : r;
+}
+}  // namespace
 
 int32_t wrap_cdeg(int32_t a) {
   return a >= 0 && a < kCentidegPerTurn                        ? a
          : a < 0 && a >= -kCentidegPerTurn                     ? a + kCentidegPerTurn
          : a >= kCentidegPerTurn && a < 2 * kCentidegPerTurn   ? a - kCentidegPerTurn
-                                                               : (a % kCentidegPerTurn + kCentidegPerTurn) % kCentidegPerTurn;
+                                                               : far_wrap(a);
 }
 
 int32_t diff_cdeg(int32_t a, int32_t b) {

@@ -54,7 +54,8 @@ const char* settings_reason(SettingsError e) {
 
 // ---- GET
 
-void get_value(const SettingRow& row, uint8_t which, const CommandContext& c,
+// `stored`: VAR as the settings hold it (GET,ALL), not the value in use.
+void get_value(const SettingRow& row, uint8_t which, const CommandContext& c, bool stored,
                nmea::SentenceBuilder& r) {
   const Settings& s = c.settings;
   switch (row.kind) {
@@ -65,8 +66,11 @@ void get_value(const SettingRow& row, uint8_t which, const CommandContext& c,
       r.text_field(mode_name(s.mode));
       return;
     case ValueKind::kVariation: {
-      const Variation::Value v = c.variation.at(c.now_ms, uint32_t{s.rmc_lapse_s} * 1000u,
-                                                s.manual_variation_set, s.manual_variation_tenths);
+      const Variation::Value v =
+          stored ? Variation::Value{s.manual_variation_set, false, s.manual_variation_tenths,
+                                    s.manual_variation_set ? Variation::Source::kHand : Variation::Source::kNone}
+                 : c.variation.at(c.now_ms, uint32_t{s.rmc_lapse_s} * 1000u, s.manual_variation_set,
+                                  s.manual_variation_tenths);
       r.fixed_or_null_field(v.valid, v.tenths, 1);
       r.text_field(variation_source(v.source));
       return;
@@ -263,19 +267,34 @@ bool find(const Sentence& in, const SettingRow*& row, uint8_t& which, uint8_t& n
   return true;
 }
 
+// GET's answer for (row, which): the name, the selector's word as `echo`
+// (nullptr: the index), the value.
+void get_reply(const SettingRow& row, uint8_t which, const char* echo, const CommandContext& c, bool stored,
+               nmea::SentenceBuilder& r) {
+  reply_start(r);
+  r.text_field(row.name);
+  if (row.selector != Selector::kNone) {
+    if (echo != nullptr) {
+      r.text_field(echo);
+    } else {
+      r.digits_field(which, 1);
+    }
+  }
+  get_value(row, which, c, stored, r);
+  r.finish();
+}
+
 COMPASS_NOINLINE CommandAction handle_get(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
   const SettingRow* row = nullptr;
-  uint8_t which = 0, next = 0;
-  if (!find(in, row, which, next, r)) return CommandAction::kNone;
+  uint8_t which = 0, next = 3;
+  const bool all = in.field(2).is("ALL");
+  if (!all && !find(in, row, which, next, r)) return CommandAction::kNone;
   if (in.count > next || in.too_many) {
     error_reply(r, "FIELDS", "TOOMANY");
     return CommandAction::kNone;
   }
-  reply_start(r);
-  r.text_field(row->name);
-  if (row->selector != Selector::kNone) r.text_field(Word(in.field(3)).text);
-  get_value(*row, which, c, r);
-  r.finish();
+  if (all) return CommandAction::kGetAll;
+  get_reply(*row, which, Word(in.field(3)).text, c, false, r);
   return CommandAction::kNone;
 }
 
@@ -432,6 +451,22 @@ void calibration_progress_reply(nmea::SentenceBuilder& r, uint8_t sectors, int32
   r.fixed_field(rate_tenths_per_s, 1);
   r.text_field(hint);
   r.finish();
+}
+
+bool all_reply(nmea::SentenceBuilder& r, uint8_t line, const CommandContext& c) {
+  const SettingRow* row = nullptr;
+  for (uint8_t i = 0; (row = setting_row(i)) != nullptr; ++i) {
+    if (row->flags & (kGetOnly | kRuntime)) continue;
+    const uint8_t n = selector_size(row->selector);
+    if (line < n) break;
+    line = static_cast<uint8_t>(line - n);
+  }
+  if (row == nullptr) {
+    ok_reply(r, "ALL");
+    return false;
+  }
+  get_reply(*row, line, selector_word(row->selector, line), c, true, r);
+  return true;
 }
 
 namespace {

@@ -6,7 +6,19 @@ int32_t round_shift(int32_t v, uint8_t k) { return k == 0 ? v : floor_shift(v + 
 
 int64_t round_shift64(int64_t v, uint8_t k) { return k == 0 ? v : floor_shift64(v + (int64_t{1} << (k - 1u)), k); }
 
-int32_t div_round(int32_t n, int32_t d) { return n >= 0 ? (n + d / 2) / d : -((-n + d / 2) / d); }
+namespace {
+uint32_t magnitude(int32_t n) { return n < 0 ? 0u - static_cast<uint32_t>(n) : static_cast<uint32_t>(n); }
+int32_t with_sign_of(int32_t n, uint32_t m) { return n < 0 ? -static_cast<int32_t>(m) : static_cast<int32_t>(m); }
+}  // namespace
+
+int32_t div_round(int32_t n, int32_t d) {
+  const uint32_t ud = static_cast<uint32_t>(d);
+  return with_sign_of(n, (magnitude(n) + ud / 2u) / ud);
+}
+
+int32_t quotient(int32_t n, int32_t d) { return with_sign_of(n, magnitude(n) / static_cast<uint32_t>(d)); }
+
+int32_t remainder(int32_t n, int32_t d) { return with_sign_of(n, magnitude(n) % static_cast<uint32_t>(d)); }
 
 int64_t mul_wide(int32_t a, int32_t b) { return int64_t{a} * b; }
 

@@ -25,7 +25,7 @@ bool card_is_set(const int16_t card[kDeviationPoints]) {
 }
 
 int16_t wrapped_tenths(int32_t tenths) {
-  return static_cast<int16_t>(wrap_cdeg(tenths * 10) / 10);
+  return static_cast<int16_t>(static_cast<uint32_t>(wrap_cdeg(tenths * 10)) / 10u);
 }
 
 }  // namespace

@@ -59,7 +59,7 @@ int32_t atan_small(int32_t x) {
   x = clamp_q(x, 10066330);  // 0.6
   const int32_t x2 = mul(x, x);
   const int32_t x3 = mul(x2, x), x5 = mul(x3, x2), x7 = mul(x5, x2);
-  return x - x3 / 3 + x5 / 5 - x7 / 7;
+  return x - quotient(x3, 3) + quotient(x5, 5) - quotient(x7, 7);
 }
 
 // 1 / x in Q24 for x >= 1/4 (below, as for 1/4): one 64-bit division,
@@ -107,7 +107,7 @@ SmallSinCos heading_sin_cos(int32_t cdeg) {
   // The nearest multiple of 90 degrees, then the series on what is left
   // (at most 45 degrees), turned back by the quadrant.
   const int32_t c = wrap_cdeg(cdeg);
-  const int32_t quadrant = (c + 4500) / 9000;  // 0..4
+  const int32_t quadrant = static_cast<int32_t>(static_cast<uint32_t>(c + 4500) / 9000u);  // 0..4
   const SmallSinCos r = small_sin_cos(rad_from_cdeg(c - quadrant * 9000));
   switch (quadrant & 3) {
     case 1: return SmallSinCos{r.cos, -r.sin};

@@ -106,6 +106,8 @@ const SettingRow* find_setting(const char* name, uint8_t length) {
   return nullptr;
 }
 
+const SettingRow* setting_row(uint8_t i) { return i < kRowCount ? &kRows[i] : nullptr; }
+
 uint8_t selector_size(Selector s) {
   // In Selector's order: none, X|Y, X|Y|Z, the filters, the sentences, FN|ZETA, 0..35.
   static constexpr uint8_t kSizes[] = {1, 2, 3, 4, 6, 2, kDeviationPoints};

@@ -76,7 +76,7 @@ int32_t atan2_mdeg(int32_t y, int32_t x) {
 SinCos sin_cos_q30(int32_t angle_mdeg) {
   // Reduce to (-180, 180] deg, then to [-90, 90] by a half turn, which only
   // flips both signs.
-  int32_t a = angle_mdeg % kMdegPerTurn;
+  int32_t a = remainder(angle_mdeg, kMdegPerTurn);
   if (a > kMdegHalfTurn) a -= kMdegPerTurn;
   if (a <= -kMdegHalfTurn) a += kMdegPerTurn;
   int32_t z = a * kUdegPerMdeg;  // |a| <= 180000: fits

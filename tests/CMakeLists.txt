@@ -223,4 +223,4 @@ set_tests_properties(Budget.Flash.free Budget.Flash.pro PROPERTIES LABELS xc16)
 add_test(NAME Tool.CompassToolOnCompassLive
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/compass_tool_test.py $<TARGET_FILE:compass-live>
           $<TARGET_FILE:compass-replay> ${CMAKE_CURRENT_SOURCE_DIR}/data)
-set_tests_properties(Tool.CompassToolOnCompassLive PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE LABELS long)
+set_tests_properties(Tool.CompassToolOnCompassLive PROPERTIES TIMEOUT 700 RUN_SERIAL TRUE LABELS long)

@@ -38,6 +38,7 @@ enum class CommandAction : uint8_t {
   kCalibrationAbort,
   kReboot,
   kShipSentence,     // another talker's sentence gave data: context.ship
+  kGetAll,           // GET,ALL: the firmware sends all_reply's lines, one a pass
 };
 
 // What a command may read and change; the firmware builds one per line.
@@ -71,6 +72,12 @@ void calibration_progress_reply(nmea::SentenceBuilder& reply, uint8_t sectors, i
                                 const char* hint);
 // Builds $PKMZR,OK,<what> or $PKMZR,ERR,<field>,<reason>.
 void ok_reply(nmea::SentenceBuilder& reply, const char* what);
+// GET,ALL's line `line` (0 first): one for each saved setting and each of
+// its selectors, in the table's order and the layout of its own GET (VAR
+// as its stored value: `VAR,<deg>,HAND` or `VAR,,NONE`), then `OK,ALL`.
+// False with that last one: the answer is complete.
+bool all_reply(nmea::SentenceBuilder& reply, uint8_t line, const CommandContext& context);
+
 // GET,RESET's word for a cause (POR ... MCLR, or TRAP), and a trap's kind
 // (OSC, ADDRESS, STACK, MATH or OTHER; asked of a trap only).
 const char* reset_name(port::ResetCause c);

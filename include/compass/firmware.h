@@ -84,6 +84,9 @@ struct FirmwareState {
   bool reboot_pending_ = false;
   bool announce_reset_ = false;
   bool started_ = false;
+  // GET,ALL's next line (commands.h all_reply) plus one; 0, none: zero,
+  // so that the object stays in .bss, with no initial image in flash.
+  uint8_t all_next_ = 0;
   Protection protection_;
   Variation variation_;
   ShipSpeed speed_;
@@ -399,7 +402,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
         cdeg += mul_wide(d.coefficient_cdeg[1 + j], (j & 1) ? h.cos_q30 : h.sin_q30);
       }
       settings_.deviation_tenths[i] = static_cast<int16_t>(clamp32(
-          static_cast<int32_t>(round_shift64(cdeg, 30)) / 10, -kMaxDeviationTenths, kMaxDeviationTenths));
+          quotient(static_cast<int32_t>(round_shift64(cdeg, 30)), 10), -kMaxDeviationTenths, kMaxDeviationTenths));
     }
   }
 
@@ -429,19 +432,28 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // act(), except another talker's data, which is taken here.
   COMPASS_NOINLINE CommandAction input_line(uint32_t now) {
     char line[nmea::kMaxSentenceLength];
-    uint32_t start_ms = now;
-    // 82 characters with CR LF: 80 before them.
-    const uint8_t n = Board::Serial::read_line(line, sizeof line - 2u, start_ms);
-    if (n == 0) return CommandAction::kNone;
     nmea::SentenceBuilder reply;
+    CommandContext context{settings_, variation_, speed_, utc_,       protection_,
+                           calibrating(), reset_cause_, alarms_.active_mask(), now, now, line_baud_,
+                           ShipSentenceResult{}};
+    // 82 characters with CR LF: 80 before them.
+    const uint8_t n = Board::Serial::read_line(line, sizeof line - 2u, context.line_start_ms);
+    if (n == 0) {
+      // GET,ALL's lines, one a pass as the transmitter has room, in the
+      // passes no received line takes: the receive ring never fills
+      // behind them (an RMC a second), and a command is answered among them.
+      if (all_next_ != 0) {
+        const bool more = all_reply(reply, static_cast<uint8_t>(all_next_ - 1u), context);
+        all_next_ = more ? static_cast<uint8_t>(all_next_ + 1u) : 0;
+        queue(reply);
+      }
+      return CommandAction::kNone;
+    }
     if (n == port::kLineTooLong) {
       error_reply(reply, "LINE", "TOOLONG");
       queue(reply);
       return CommandAction::kNone;
     }
-    CommandContext context{settings_, variation_, speed_, utc_,       protection_,
-                           calibrating(), reset_cause_, alarms_.active_mask(), now, start_ms, line_baud_,
-                           ShipSentenceResult{}};
     const CommandAction a = handle_line(line, n, context, reply);
     if (reply.size() != 0) queue(reply);
     if (a != CommandAction::kShipSentence) return a;
@@ -491,6 +503,9 @@ class Firmware : private FirmwareSettings, private FirmwareState {
           request_finish(a == CommandAction::kCalibrationFinishFit ? CalibrationMethod::kEllipseFit
                                                                    : CalibrationMethod::kPaperMinMax);
         }
+        break;
+      case CommandAction::kGetAll:
+        all_next_ = 1;
         break;
       case CommandAction::kReboot:
         ok_reply(reply, "REBOOT");

@@ -69,6 +69,13 @@ int64_t div_floor64(int64_t n, int64_t d);
 // a * b / d rounded as div_round64, for d > 0, the low 32 bits of it.
 int32_t mul_div(int32_t a, int32_t b, int32_t d);
 
+// n / d truncated towards zero and n % d with the sign of n, as C++ gives
+// them, for d > 0 and n > INT32_MIN; by the magnitude's unsigned
+// division: the runtime's signed 32-bit division and remainder are helpers
+// of their own.
+int32_t quotient(int32_t n, int32_t d);
+int32_t remainder(int32_t n, int32_t d);
+
 // v held to [lo, hi]. Out of line: inline, each hold of a 32-bit value was
 // two compares, two branches and two constants, at sixty places.
 int32_t clamp32(int32_t v, int32_t lo, int32_t hi);

@@ -64,6 +64,8 @@ struct SettingRow {
 
 // The row for a name, or nullptr.
 const SettingRow* find_setting(const char* name, uint8_t length);
+// The i-th row, in the table's order, or nullptr past the last.
+const SettingRow* setting_row(uint8_t i);
 // The selector's field number for a <which> word (-1: not one of them),
 // and how many fields a selector has.
 int8_t select(Selector s, const char* which, uint8_t length);

@@ -6,6 +6,8 @@
 
 #include <stdint.h>
 
+#include "compass/fixed_point.h"
+
 namespace compass {
 
 // Variation from the GNSS's RMC, which lapses when no new RMC arrives in
@@ -81,7 +83,7 @@ class ShipSpeed {
   // 1 kn = 1852 m / 3600 s = 51.444 cm/s; a speed is given in hundredths
   // of a knot by the sentences (up to 60 kn: 6000 x 5144 < 2^25).
   static uint16_t knots_x100_to_cm_s(int32_t knots_x100) {
-    return static_cast<uint16_t>((knots_x100 * 5144 + 5000) / 10000);
+    return static_cast<uint16_t>((static_cast<uint32_t>(knots_x100) * 5144u + 5000u) / 10000u);
   }
   static uint16_t knots_to_cm_s(uint16_t tenths_knot) {
     return knots_x100_to_cm_s(int32_t{tenths_knot} * 10);
@@ -110,10 +112,9 @@ class Utc {
   bool known() const { return known_; }
   // Centiseconds of the day at `ms` (the tick), before or after the RMC.
   uint32_t at(uint32_t ms) const {
-    const int32_t d = static_cast<int32_t>(ms - at_ms_) / 10;  // within 248 days
+    const int32_t d = quotient(static_cast<int32_t>(ms - at_ms_), 10);  // within 248 days
     const int32_t day = static_cast<int32_t>(kCentisecondsPerDay);
-    const int32_t t = (static_cast<int32_t>(cs_) + d % day + day) % day;
-    return static_cast<uint32_t>(t);
+    return static_cast<uint32_t>(static_cast<int32_t>(cs_) + remainder(d, day) + day) % kCentisecondsPerDay;
   }
 
  private:

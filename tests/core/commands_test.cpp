@@ -230,6 +230,9 @@ TEST(Commands, RmcGivesTheVariation) {
   EXPECT_FALSE(w.at(1500, 600000, false, 0).valid);
 }
 
+// The reply to one command on a unit with these settings and variation.
+std::string reply_on(const std::string& body, Settings& s, Variation& v) { return run(with_checksum(body), s, v).reply; }
+
 // The reply to one command on a unit at its defaults, locked, that reset
 // for `cause` and has the alarms `active_alarms` up.
 std::string reply_on_a_unit(const std::string& body, port::ResetCause cause, uint8_t active_alarms = 0) {
@@ -288,6 +291,59 @@ TEST(Commands, GetAlarmsListsTheActiveOnesOrNone) {
   for (const auto& k : cases) {
     EXPECT_EQ(fields(reply_on_a_unit("PKMZC,GET,ALARMS", port::ResetCause::kPowerOn, k.active)), k.answer);
   }
+}
+
+// GET,ALL's lines against each setting's own GET (the same unit): one for
+// every saved setting and selector, the 36 deviation points included, in
+// the table's order; VAR as stored, not in use; nothing read-only or
+// runtime; then OK,ALL.
+TEST(Commands, GetAllIsEachSavedSettingsOwnGetThenOk) {
+  Settings s = kDefaultSettings;
+  s.deviation_tenths[9] = -25;
+  s.manual_variation_set = true;
+  s.manual_variation_tenths = -30;
+  Variation v;
+  v.from_rmc(75, 0);  // in use: RMC's 7.5 E, which GET,VAR tells and GET,ALL does not
+  ShipSpeed speed;
+  Utc utc;
+  Protection protection;
+  CommandContext c{s, v, speed, utc, protection, false, port::ResetCause::kPowerOn, 0, 0, 0, s.baud, {}};
+  EXPECT_EQ(run(with_checksum("PKMZC,GET,ALL"), s, v).action, CommandAction::kGetAll);
+  EXPECT_EQ(fields(run(with_checksum("PKMZC,GET,ALL,X"), s, v).reply), (Fields{"ERR", "FIELDS", "TOOMANY"}));
+  std::vector<Fields> lines;
+  for (uint8_t k = 0;; ++k) {
+    nmea::SentenceBuilder r;
+    const bool more = all_reply(r, k, c);
+    lines.push_back(fields(std::string(r.data(), r.size())));
+    if (!more) break;
+    ASSERT_LT(k, 200);
+  }
+  ASSERT_EQ(lines.back(), (Fields{"OK", "ALL"}));
+  lines.pop_back();
+  // MODE, POTREF x2, POTGAIN x2, FILTER x4, DIP, DEV x36, ALIGN, VAR,
+  // RMCLAPSE, SENT x6, BAUD, ARM x3, PEND x2, SPEEDLAPSE, ROTDAMP, CALDATA.
+  EXPECT_EQ(lines.size(), 64u);
+  int dev = 0;
+  for (const Fields& line : lines) {
+    ASSERT_FALSE(line.empty());
+    for (const char* skipped : {"SPEED", "CAL", "RESET", "VERSION", "ALARMS"}) {
+      EXPECT_NE(line[0], skipped);
+    }
+    if (line[0] == "DEV") {
+      EXPECT_EQ(line[1], std::to_string(dev++));
+    }
+    if (line[0] == "VAR") {
+      EXPECT_EQ(line, (Fields{"VAR", "-3.0", "HAND"}));
+      continue;
+    }
+    std::string get = "PKMZC,GET," + line[0];
+    const bool selected = line[0] == "POTREF" || line[0] == "POTGAIN" || line[0] == "FILTER" || line[0] == "DEV" ||
+                          line[0] == "SENT" || line[0] == "ARM" || line[0] == "PEND";
+    if (selected) get += "," + line[1];
+    EXPECT_EQ(fields(reply_on(get, s, v)), line) << get;
+  }
+  EXPECT_EQ(dev, 36);
+  EXPECT_EQ(fields(reply_on("PKMZC,GET,VAR", s, v)), (Fields{"VAR", "7.5", "RMC"}));
 }
 
 }  // namespace

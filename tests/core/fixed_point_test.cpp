@@ -86,6 +86,25 @@ TEST(DivRound64, RoundsHalvesAwayFromZeroOverTheRange) {
   }
 }
 
+// quotient and remainder divide the magnitude unsigned: against the host's
+// own signed / and %, which truncate towards zero (C++11 on).
+TEST(QuotientRemainder, AreCppsDivisionAndRemainderForEverySign) {
+  const int32_t divisors[] = {1, 3, 5, 7, 10, 1000, 9000, 36000, 360000, 8640000, INT32_MAX};
+  uint32_t x = 0x9E3779B9u;
+  for (int32_t d : divisors) {
+    std::vector<int32_t> ns(std::begin(kEdges), std::end(kEdges));
+    for (int i = 0; i < 5000; ++i) {
+      x ^= x << 13, x ^= x >> 17, x ^= x << 5;
+      ns.push_back(static_cast<int32_t>(x) >> (i % 28));
+    }
+    for (int32_t n : ns) {
+      if (n == INT32_MIN) continue;  // -n does not exist: no caller passes it
+      EXPECT_EQ(quotient(n, d), n / d) << n << "/" << d;
+      EXPECT_EQ(remainder(n, d), n % d) << n << "%" << d;
+    }
+  }
+}
+
 TEST(Clamp32, ClampsAtBothEnds) {
   EXPECT_EQ(clamp32(-5, 0, 10), 0);
   EXPECT_EQ(clamp32(5, 0, 10), 5);

@@ -16,7 +16,11 @@ no mock of the unit (ctest Tool.*).
   ZETA 0.5): refused at 4800 baud and with ARM set, naming what is missing;
   then at 38400 it gives FN and ZETA back (as pendulum_decay_test.py's
   bounds), puts the sentences back as they were, and the unit holds the
-  values it set and saved.
+  values it set and saved;
+- backup and restore: a unit's changed settings backed up, DEFAULTS,ALL,
+  restored: GET,ALL gives back the backup's lines; a backup with a
+  setting the unit does not have, or from another layout, refused whole
+  with nothing sent.
 """
 import json
 import os
@@ -249,6 +253,69 @@ class Pendulum(LiveUnit):
         self.assertIn(f"$PKMZR,SENT,HDT,1000*", p.stdout)
         self.assertIn(f"PKMZR,PEND,FN,{fn:.2f}*", p.stdout)
         self.assertIn(f"PKMZR,PEND,ZETA,{zeta:.2f}*", p.stdout)
+
+
+class BackupRestore(LiveUnit):
+    """A blank unit on the kit's stream, some settings changed by hand."""
+
+    CHANGES = ["PKMZC,SET,DIP,60.50", "PKMZC,SET,DEV,9,-2.5", "PKMZC,SET,VAR,-3.0", "PKMZC,SET,ARM,Z,4.0",
+               "PKMZC,SET,SENT,HDT,2000", "PKMZC,SET,PEND,ZETA,0.55", "PKMZC,SET,FILTER,VHDG,4",
+               "PKMZC,SET,CALDATA,120,-80,526348,-24787,506966"]
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory()
+        cls.start_live(KIT, "--rx", KIT_RX)
+
+    def all_lines(self):
+        p = tool("--port", self.pty, "backup", os.path.join(self.dir.name, "now.json"))
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(os.path.join(self.dir.name, "now.json")) as f:
+            return json.load(f)
+
+    def test_backup_defaults_restore_gives_the_same_get_all(self):
+        p = tool("--port", self.pty, "send", "PKMZC,UNLOCK", *self.CHANGES)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        saved = os.path.join(self.dir.name, "unit.json")
+        p = tool("--port", self.pty, "backup", saved)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn(f"64 settings of firmware ", p.stdout)
+        with open(saved) as f:
+            record = json.load(f)
+        self.assertEqual(len(record["answers"]), 64)
+        self.assertRegex(record["time"], r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ$")
+        for line in ("DIP,60.50", "DEV,9,-2.5", "VAR,-3.0,HAND", "ARM,Z,4.0", "SENT,HDT,2000", "PEND,ZETA,0.55",
+                     "FILTER,VHDG,4", "CALDATA,120,-80,526348,-24787,506966"):
+            self.assertIn(line, record["answers"])
+        p = tool("--port", self.pty, "send", "PKMZC,UNLOCK", "PKMZC,DEFAULTS,ALL")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertNotEqual(self.all_lines()["answers"], record["answers"])
+        p = tool("--port", self.pty, "restore", saved, "--yes")
+        print(p.stdout)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertIn("64 settings restored", p.stdout)
+        self.assertIn("saved", p.stdout)
+        self.assertEqual(self.all_lines()["answers"], record["answers"])
+
+    def test_a_backup_the_unit_cannot_take_is_refused_whole(self):
+        good = self.all_lines()
+        for name, change, words in (
+                ("unknown", lambda r: r["answers"].append("GAIN,7"), "does not have (GAIN,7)"),
+                ("layout", lambda r: r.update(layout=r["layout"] + 1), "is of settings layout"),
+                ("garbled", None, "is not a backup")):
+            path = os.path.join(self.dir.name, name + ".json")
+            with open(path, "w") as f:
+                if change is None:
+                    f.write("{ not json")
+                else:
+                    bad = json.loads(json.dumps(good))
+                    change(bad)
+                    json.dump(bad, f)
+            p = tool("--port", self.pty, "restore", path, "--yes")
+            self.assertEqual(p.returncode, 9, p.stdout + p.stderr)
+            self.assertIn(words, p.stderr)
+            self.assertIn("not a backup" if change is None else "nothing sent", p.stderr)
+        self.assertEqual(self.all_lines()["answers"], good["answers"])  # nothing changed
 
 
 if __name__ == "__main__":

@@ -1,4 +1,9 @@
 // Start-up, the tick, interrupt priorities and the watchdog.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
 #include "board.h"
 #include "nmea_check.h"
 #include "port_fixture.h"
@@ -196,6 +201,83 @@ TEST(ResetCause, ARecordIsTakenOnlyWithItsMagicAndComplement) {
   EXPECT_EQ(reset_cause(mask(bit::TRAPR)), ResetCause::kTrap);
   EXPECT_EQ(reset_cause(mask(bit::TRAPR), ResetCause::kTrapAddress), ResetCause::kTrapAddress);
   EXPECT_EQ(reset_cause(mask(bit::POR) | mask(bit::WDTO), ResetCause::kTrapMath), ResetCause::kPowerOn);
+}
+
+// GET,ALL through the part's loop on the model, a DIP asked right behind
+// it and an RMC every 0.5 s meanwhile: every line in order, then OK,ALL;
+// DIP answered among them; every RMC read (its variation in use after);
+// how long from the command's last byte to OK,ALL's; no watchdog timeout.
+struct AllAnswer {
+  std::vector<std::string> replies;
+  double seconds = 0;
+  uint32_t watchdog_timeouts = 0;
+};
+
+AllAnswer get_all_at(uint32_t baud) {
+  host::Mcu& m = host::Mcu::instance();
+  m.power_on(true);
+  m.slave.set_reading(2221, -742, 670);
+  compass::Settings settings = compass::kDefaultSettings;
+  settings.baud = baud;
+  host::target::start(settings, baud);
+  const uint64_t bit = kFcy / baud;
+  uint64_t t = m.now() + kFcy / 2;
+  for (const char* body : {"PKMZC,GET,ALL", "PKMZC,GET,DIP"}) {
+    for (char c : testsupport::with_checksum(body) + "\r\n") m.uart_inject(t += 10 * bit, static_cast<uint8_t>(c));
+  }
+  const uint64_t asked = t - 16 * 10 * bit;  // GET,ALL's LF: the DIP line is 16 characters
+  // RMCs, each its own second's variation, 0.5 s apart for 6 s: the last
+  // (12.0 W) is in use after, if none was lost to a full receive ring.
+  uint64_t at = t;
+  for (int k = 0; k < 12; ++k) {
+    const std::string rmc = testsupport::with_checksum("GPRMC,120000.00,A,5418.0000,N,01009.0000,E,0.0,0.0,141226," +
+                                                       std::to_string(k + 1) + ".0,W,A,V");
+    at += kFcy / 2;
+    uint64_t c_at = at;
+    for (char c : rmc + "\r\n") m.uart_inject(c_at += 10 * bit, static_cast<uint8_t>(c));
+  }
+  at += kFcy / 2;
+  for (char c : testsupport::with_checksum("PKMZC,GET,VAR") + "\r\n") {
+    m.uart_inject(at += 10 * bit, static_cast<uint8_t>(c));
+  }
+  for (int i = 0; i < 4000 * 8; ++i) {  // 8 s of main loop
+    host::target::loop_once();
+    m.advance_to(m.now() + kFcy / 4000);
+  }
+  AllAnswer a;
+  a.watchdog_timeouts = m.watchdog_timeouts();
+  std::string line;
+  for (const auto& b : m.uart_wire()) {
+    line.push_back(static_cast<char>(b.value));
+    if (b.value != '\n') continue;
+    if (line.rfind("$PKMZR,", 0) == 0) {
+      a.replies.push_back(line.substr(0, line.find('*')));
+      if (a.replies.back() == "$PKMZR,OK,ALL") a.seconds = double(b.end_cycle - asked) / kFcy;
+    }
+    line.clear();
+  }
+  return a;
+}
+
+TEST_F(BoardTest, GetAllAnswersEveryLineThenTheNextCommandAtEitherSpeed) {
+  for (uint32_t baud : {dspic::kBaudIec61162_1, 38400u}) {
+    const AllAnswer a = get_all_at(baud);
+    // The last answer is GET,VAR's; DIP's is among GET,ALL's.
+    ASSERT_FALSE(a.replies.empty());
+    std::vector<std::string> all(a.replies.begin(), a.replies.end() - 1);
+    const auto dip = std::find(all.begin(), all.end(), "$PKMZR,DIP,53.00");
+    ASSERT_NE(dip, all.end()) << baud;
+    all.erase(dip);
+    ASSERT_EQ(all.size(), 65u) << baud << ": " << ::testing::PrintToString(a.replies);  // 64 settings and OK,ALL
+    EXPECT_EQ(all.front(), "$PKMZR,MODE,VECTOR");
+    EXPECT_EQ(all[47], "$PKMZR,VAR,,NONE");  // as stored, whatever RMC says
+    EXPECT_EQ(all.back(), "$PKMZR,OK,ALL");
+    EXPECT_EQ(a.replies.back(), "$PKMZR,VAR,-12.0,RMC") << baud;  // the twelfth RMC: none lost
+    EXPECT_EQ(a.watchdog_timeouts, 0u);
+    // Bounded: the lines share the line with the periodic sentences.
+    std::printf("GET,ALL at %u baud: %.2f s\n", baud, a.seconds);
+    EXPECT_LT(a.seconds, baud == 38400u ? 1.0 : 6.0) << baud;
+  }
 }
 
 // SCL held low for good mid-run: the cycles go on at their rate, HDG goes
