@@ -7,14 +7,7 @@ namespace compass {
 namespace {
 
 uint16_t period_of(const Settings& s, uint8_t kind) {
-  switch (kind) {
-    case 0: return s.hdg_period_ms;
-    case 1: return s.hdm_period_ms;
-    case 2: return s.hdt_period_ms;
-    case 3: return s.ths_period_ms;
-    case 4: return s.rot_period_ms;
-    default: return s.xdr_period_ms;
-  }
+  return sentence_periods(s)[kind < kSentenceKinds ? kind : kSentenceKinds - 1u];
 }
 
 bool card_is_set(const int16_t card[kDeviationPoints]) {

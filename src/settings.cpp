@@ -54,11 +54,8 @@ SettingsError validate(const Settings& s) {
   // A calibration either is the identity of an uncalibrated unit or is one
   // the calibration's plausibility gates accept (calibration.h).
   if (!sensor_calibration_plausible(s.sensor)) return SettingsError::kSensorCalibration;
-  const uint16_t cp = s.control_period_ms;
-  if (!period_ok(s.hdm_period_ms, cp) || !period_ok(s.hdt_period_ms, cp) ||
-      !period_ok(s.ths_period_ms, cp) || !period_ok(s.rot_period_ms, cp) ||
-      !period_ok(s.xdr_period_ms, cp)) {
-    return SettingsError::kSentencePeriod;
+  for (uint8_t i = 1; i < kSentenceKinds; ++i) {
+    if (!period_ok(sentence_periods(s)[i], s.control_period_ms)) return SettingsError::kSentencePeriod;
   }
   for (uint8_t i = 0; i < kDeviationPoints; ++i) {
     if (s.deviation_tenths[i] < -kMaxDeviationTenths || s.deviation_tenths[i] > kMaxDeviationTenths) {
@@ -94,9 +91,8 @@ SettingsError sentences_fit(const Settings& s, uint32_t baud) {
   // Each sentence besides HDG needs a slot (slots_every_cycle): per
   // second, no more of them due than slots come, or one would wait and be
   // merged with its next, going out slower than set.
-  const uint16_t others[] = {s.hdm_period_ms, s.hdt_period_ms, s.ths_period_ms, s.rot_period_ms, s.xdr_period_ms};
   uint32_t due_x1000 = 0;
-  for (const uint16_t period : others) due_x1000 += rate_x1000(1, period);
+  for (uint8_t i = 1; i < kSentenceKinds; ++i) due_x1000 += rate_x1000(1, sentence_periods(s)[i]);
   if (due_x1000 > rate_x1000(1, slots_every_cycle(baud) ? s.control_period_ms : s.hdg_period_ms)) {
     return SettingsError::kSlots;
   }
@@ -104,13 +100,10 @@ SettingsError sentences_fit(const Settings& s, uint32_t baud) {
 }
 
 uint32_t sentence_bytes_per_second(const Settings& s) {
-  const uint32_t x1000 = rate_x1000(kMaxHdgLength, s.hdg_period_ms) +
-                         rate_x1000(kMaxHdmLength, s.hdm_period_ms) +
-                         rate_x1000(kMaxHdtLength, s.hdt_period_ms) +
-                         rate_x1000(kMaxThsLength, s.ths_period_ms) +
-                         rate_x1000(kMaxRotLength, s.rot_period_ms) +
-                         rate_x1000(kMaxXdrLength, s.xdr_period_ms) +
-                         kAlarmCount * rate_x1000(kMaxAlrLength, kAlarmRepeatMs);
+  static constexpr uint8_t kLengths[kSentenceKinds] = {kMaxHdgLength, kMaxHdmLength, kMaxHdtLength,
+                                                       kMaxThsLength, kMaxRotLength, kMaxXdrLength};
+  uint32_t x1000 = kAlarmCount * rate_x1000(kMaxAlrLength, kAlarmRepeatMs);
+  for (uint8_t i = 0; i < kSentenceKinds; ++i) x1000 += rate_x1000(kLengths[i], sentence_periods(s)[i]);
   return (x1000 + 999u) / 1000u;
 }
 

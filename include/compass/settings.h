@@ -8,6 +8,7 @@
 // DEFAULTS,ALL restores everything. The table marks which is which.
 #pragma once
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "compass/corrections.h"
@@ -85,6 +86,14 @@ constexpr uint16_t kMaxRotDampingDs = 600;   // ... 60 s
 //
 // The pendulum's defaults, 1.50 Hz and 0.40, stand until the ALPS
 // pendulum's own are measured (README, "Commissioning").
+// The six sentences' periods, in the order HDG, HDM, HDT, THS, ROT, XDR
+// (Outputs' kinds): consecutive fields, taken as an array.
+constexpr uint8_t kSentenceKinds = 6;
+static_assert(offsetof(Settings, xdr_period_ms) - offsetof(Settings, hdg_period_ms) ==
+                  (kSentenceKinds - 1) * sizeof(uint16_t),
+              "HDG, HDM, HDT, THS, ROT and XDR's periods follow one another");
+inline const uint16_t* sentence_periods(const Settings& s) { return &s.hdg_period_ms; }
+
 constexpr Settings make_default_settings() {
   Settings s{};
   s.sensor = make_uncalibrated();
