@@ -8,6 +8,7 @@ enable_language(C ASM)
 set(DSPIC_FLAGS -mcpu=${DSPIC_PART} -omf=elf -msmall-code -msmall-data -mconst-in-code)
 include(${CMAKE_CURRENT_LIST_DIR}/core_sources.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/dspic_optimization.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/dspic_stack.cmake)
 add_executable(compass-dspic30f4012
   ${COMPASS_CORE_SOURCES}
   hal/dspic30f4012/main.cpp
@@ -21,7 +22,7 @@ target_compile_definitions(compass-dspic30f4012 PRIVATE DSPIC_TARGET_BUILD=1)
 target_compile_options(compass-dspic30f4012 PRIVATE ${DSPIC_FLAGS}
   $<$<COMPILE_LANGUAGE:CXX>:-std=c++14 -ffreestanding -fno-exceptions -fno-rtti -fno-threadsafe-statics ${DSPIC_OPTIMIZATION} -Wall -Wextra -Werror>)
 target_link_options(compass-dspic30f4012 PRIVATE ${DSPIC_FLAGS}
-  "-Wl,--script=${DSPIC_LINKER_SCRIPT},--heap=0,--stack=256,--report-mem,-Map=compass-dspic30f4012.map")
+  "-Wl,--script=${DSPIC_LINKER_SCRIPT},--heap=0,--stack=${DSPIC_STACK_RESERVE},--report-mem,-Map=compass-dspic30f4012.map")
 set_target_properties(compass-dspic30f4012 PROPERTIES SUFFIX ".elf")
 if(DSPIC_LINK_WITH_C_DRIVER)
   set_target_properties(compass-dspic30f4012 PROPERTIES LINKER_LANGUAGE C)

@@ -37,10 +37,11 @@ void CalibrationSession::start() {
   n_ = 0;
   shift_ = 0;
   for (uint8_t k = 0; k < conic::kSums; ++k) fit_.sums[k] = 0;
+  Shared::Collect& c = shared_.collect;
   for (uint8_t s = 0; s < kSectors; ++s) {
-    sector_u_[s] = 0;
-    sector_v_[s] = 0;
-    sector_n_[s] = 0;
+    c.sector_u[s] = 0;
+    c.sector_v[s] = 0;
+    c.sector_n[s] = 0;
   }
   deviation_.start();
   state_ = State::kCollecting;
@@ -48,13 +49,13 @@ void CalibrationSession::start() {
 
 uint8_t CalibrationSession::sectors_covered() const {
   uint8_t covered = 0;
-  for (uint8_t s = 0; s < kSectors; ++s) covered = static_cast<uint8_t>(covered + (sector_n_[s] != 0));
+  for (uint8_t s = 0; s < kSectors; ++s) covered = static_cast<uint8_t>(covered + (shared_.collect.sector_n[s] != 0));
   return covered;
 }
 
 uint8_t CalibrationSession::sectors_covered_with(uint16_t bearing_tenths) const {
   const uint16_t sector = bearing_tenths < 3600u ? bearing_tenths / 200u : 0u;
-  const bool adds = state_ == State::kCollecting && n_ < kMaxSamples && sector_n_[sector] == 0;
+  const bool adds = state_ == State::kCollecting && n_ < kMaxSamples && shared_.collect.sector_n[sector] == 0;
   return static_cast<uint8_t>(sectors_covered() + adds);
 }
 
@@ -63,11 +64,11 @@ void CalibrationSession::rescale() {
   for (uint8_t k = 0; k < conic::kSums; ++k) {
     fit_.sums[k] = round_shift64(fit_.sums[k], static_cast<uint8_t>(conic::degree_a(k) + conic::degree_b(k)));
   }
+  Shared::Collect& c = shared_.collect;
   for (uint8_t s = 0; s < kSectors; ++s) {
-    sector_u_[s] = static_cast<int16_t>(round_shift(sector_u_[s], 1));
-    sector_v_[s] = static_cast<int16_t>(round_shift(sector_v_[s], 1));
+    c.sector_u[s] = static_cast<int16_t>(round_shift(c.sector_u[s], 1));
+    c.sector_v[s] = static_cast<int16_t>(round_shift(c.sector_v[s], 1));
   }
-  deviation_.rescale();
 }
 
 void CalibrationSession::to_samples(int16_t s1, int16_t s2, int32_t& u, int32_t& v) {
@@ -81,58 +82,52 @@ void CalibrationSession::to_samples(int16_t s1, int16_t s2, int32_t& u, int32_t&
   }
 }
 
-void CalibrationSession::add_fix(int16_t s1, int16_t s2, uint16_t bearing_tenths, int32_t vn_cm_s,
-                                 int32_t ve_cm_s) {
-  if (state_ != State::kCollecting || n_ == 0) return;  // the samples' origin comes first
-  int32_t u = 0, v = 0;
-  to_samples(s1, s2, u, v);
-  deviation_.add_fix(static_cast<int16_t>(u), static_cast<int16_t>(v), bearing_tenths, vn_cm_s, ve_cm_s);
-}
-
 void CalibrationSession::add(int16_t s1, int16_t s2, uint16_t bearing_tenths) {
   if (state_ != State::kCollecting || n_ >= kMaxSamples) return;
+  Shared::Collect& c = shared_.collect;
   if (n_ == 0) {
-    first1_ = min1_ = max1_ = s1;
-    first2_ = min2_ = max2_ = s2;
-    s2_sum_at_max1_ = s2_sum_at_min1_ = 0;
-    ties_at_max1_ = ties_at_min1_ = 0;
+    first1_ = c.min1 = c.max1 = s1;
+    first2_ = c.min2 = c.max2 = s2;
+    c.s2_sum_at_max1 = c.s2_sum_at_min1 = 0;
+    c.ties_at_max1 = c.ties_at_min1 = 0;
   }
   // Sensor 2 where sensor 1 peaks: sensor 1 is flat at its peak (a count
   // spans +/-2.5 deg at 1000 counts), so average sensor 2 over every sample
   // that ties the peak, which centres it on the peak.
-  if (s1 > max1_) { max1_ = s1; s2_sum_at_max1_ = 0; ties_at_max1_ = 0; }
-  if (s1 == max1_ && ties_at_max1_ < 0xFFFF) { s2_sum_at_max1_ += s2; ++ties_at_max1_; }
-  if (s1 < min1_) { min1_ = s1; s2_sum_at_min1_ = 0; ties_at_min1_ = 0; }
-  if (s1 == min1_ && ties_at_min1_ < 0xFFFF) { s2_sum_at_min1_ += s2; ++ties_at_min1_; }
-  if (s2 > max2_) max2_ = s2;
-  if (s2 < min2_) min2_ = s2;
+  if (s1 > c.max1) { c.max1 = s1; c.s2_sum_at_max1 = 0; c.ties_at_max1 = 0; }
+  if (s1 == c.max1 && c.ties_at_max1 < 0xFFFF) { c.s2_sum_at_max1 += s2; ++c.ties_at_max1; }
+  if (s1 < c.min1) { c.min1 = s1; c.s2_sum_at_min1 = 0; c.ties_at_min1 = 0; }
+  if (s1 == c.min1 && c.ties_at_min1 < 0xFFFF) { c.s2_sum_at_min1 += s2; ++c.ties_at_min1; }
+  if (s2 > c.max2) c.max2 = s2;
+  if (s2 < c.min2) c.min2 = s2;
 
   int32_t u = 0, v = 0;
   to_samples(s1, s2, u, v);
   conic::add_sample(fit_.sums, u, v);
   const uint16_t sector = bearing_tenths < 3600u ? bearing_tenths / 200u : 0u;
-  if (sector_n_[sector] < kSectorSamples) {
-    sector_u_[sector] = static_cast<int16_t>(sector_u_[sector] + u);
-    sector_v_[sector] = static_cast<int16_t>(sector_v_[sector] + v);
-    ++sector_n_[sector];
+  if (c.sector_n[sector] < kSectorSamples) {
+    c.sector_u[sector] = static_cast<int16_t>(c.sector_u[sector] + u);
+    c.sector_v[sector] = static_cast<int16_t>(c.sector_v[sector] + v);
+    ++c.sector_n[sector];
   }
   ++n_;
 }
 
 SensorCalibration CalibrationSession::fit_paper() const {
   SensorCalibration c = kUncalibrated;
-  const int32_t span1 = int32_t{max1_} - min1_, span2 = int32_t{max2_} - min2_;
+  const Shared::Collect& e = shared_.collect;
+  const int32_t span1 = int32_t{e.max1} - e.min1, span2 = int32_t{e.max2} - e.min2;
   if (span1 < kMinSpan || span2 < kMinSpan) return c;
   // (2a) as printed gives (max - min) / 2, the amplitude; the offset that
   // (2b) subtracts is the midpoint, (max + min) / 2.
-  c.offset1 = static_cast<int16_t>((int32_t{max1_} + min1_) / 2);
-  c.offset2 = static_cast<int16_t>((int32_t{max2_} + min2_) / 2);
+  c.offset1 = static_cast<int16_t>((int32_t{e.max1} + e.min1) / 2);
+  c.offset2 = static_cast<int16_t>((int32_t{e.max2} + e.min2) / 2);
   // (4a)-(4b): where sensor 1 peaks (alpha = 0 and 180 deg), sensor 2 reads
   // +/- V sin(beta), scaled by (3)'s ratio S = span2 / span1; so
   // sin(beta) = (mean s2 at max1 - mean s2 at min1) / span2, offset-free,
   // in Q30. The sums are below 2^31 and the ties at least 1: below 2^61.
-  const int64_t diff_q30 = div_round64(int64_t{s2_sum_at_max1_} * (int64_t{1} << 30), ties_at_max1_) -
-                           div_round64(int64_t{s2_sum_at_min1_} * (int64_t{1} << 30), ties_at_min1_);
+  const int64_t diff_q30 = div_round64(int64_t{e.s2_sum_at_max1} * (int64_t{1} << 30), e.ties_at_max1) -
+                           div_round64(int64_t{e.s2_sum_at_min1} * (int64_t{1} << 30), e.ties_at_min1);
   const int64_t sin_b = div_round64(diff_q30, span2);
   if (sin_b > kMaxSinBetaQ30 || sin_b < -kMaxSinBetaQ30) return c;  // cos(beta) < 0.5
   const int32_t sin32 = static_cast<int32_t>(sin_b);
@@ -152,8 +147,9 @@ SensorCalibration CalibrationSession::fit_paper() const {
 }
 
 int64_t CalibrationSession::sector_misfit(uint8_t s, const SensorCalibration& cal) const {
-  if (sector_n_[s] == 0) return -1;
-  const Vec2 v = apply_calibration_to_mean(cal, sector_u_[s], sector_v_[s], sector_n_[s], first1_, first2_, shift_);
+  const Shared::Collect& c = shared_.collect;
+  if (c.sector_n[s] == 0) return -1;
+  const Vec2 v = apply_calibration_to_mean(cal, c.sector_u[s], c.sector_v[s], c.sector_n[s], first1_, first2_, shift_);
   // The mean of points spread evenly over a 20-degree arc lies inside the
   // circle, at sin(10 deg) / (10 deg in radians) = 0.994931 of its radius;
   // undo that, 65536 / 0.994931 = 65870. A plausible calibration keeps |v|
@@ -199,6 +195,7 @@ uint8_t CalibrationSession::next_step_weight() const {
 
 bool CalibrationSession::step() {
   if (state_ != State::kFinishing) return true;
+  Shared::Collect& e = shared_.collect;
   switch (stage_) {
     case Stage::kCheck:
       if (n_ < kMinSamples) {
@@ -210,8 +207,8 @@ bool CalibrationSession::step() {
       } else {
         // Origin at the paper's centre estimate: the fit is then well
         // conditioned. The extremes lie within the samples, so |c| < 2^11.
-        c1_ = round_shift((int32_t{max1_} + min1_) / 2 - first1_, shift_);
-        c2_ = round_shift((int32_t{max2_} + min2_) / 2 - first2_, shift_);
+        e.c1 = round_shift((int32_t{e.max1} + e.min1) / 2 - first1_, shift_);
+        e.c2 = round_shift((int32_t{e.max2} + e.min2) / 2 - first2_, shift_);
         stage_ = Stage::kShift;
         index_ = 0;
       }
@@ -227,7 +224,7 @@ bool CalibrationSession::step() {
       break;
     }
     case Stage::kShift:  // along u, then along v
-      conic::shift_sums(fit_.sums, index_ != 0, index_ != 0 ? c2_ : c1_);
+      conic::shift_sums(fit_.sums, index_ != 0, index_ != 0 ? e.c2 : e.c1);
       if (++index_ == 2) stage_ = Stage::kNormal;
       break;
     case Stage::kNormal:  // the sums are spent: the system takes their place
@@ -246,7 +243,7 @@ bool CalibrationSession::step() {
       int64_t p[5];
       for (uint8_t i = 0; i < 5; ++i) p[i] = fit_.system.x(i);
       SensorCalibration cal = kUncalibrated;
-      if (!conic::to_calibration(p, c1_, c2_, first1_, first2_, shift_, cal)) {
+      if (!conic::to_calibration(p, e.c1, e.c2, first1_, first2_, shift_, cal)) {
         done(CalibrationVerdict::kNotAnEllipse);
         break;
       }
@@ -263,24 +260,24 @@ bool CalibrationSession::step() {
       }
       stage_ = Stage::kResidual;
       index_ = 0;
-      misfit_sum_ = 0;
-      misfit_sectors_ = 0;
+      e.misfit_sum = 0;
+      e.misfit_sectors = 0;
       break;
     case Stage::kResidual: {  // a sector a step
       const int64_t m = sector_misfit(index_, result_.fitted);
       if (m >= 0) {
-        misfit_sum_ += m;
-        ++misfit_sectors_;
+        e.misfit_sum += m;
+        ++e.misfit_sectors;
       }
       if (++index_ < kSectors) break;
-      const uint32_t rms = isqrt64(static_cast<uint64_t>(div_round64(misfit_sum_, misfit_sectors_)));
+      const uint32_t rms = isqrt64(static_cast<uint64_t>(div_round64(e.misfit_sum, e.misfit_sectors)));
       result_.quality.residual_permille = static_cast<uint16_t>(rms > 0xFFFE ? 0xFFFE : rms);
       result_.quality.residual_known = true;
       if (result_.quality.residual_permille > kMaxResidualPermille) {
         done(CalibrationVerdict::kPoorFit);
       } else if (deviation_.fixes() > 0) {
         result_.deviation_fitted = true;
-        deviation_.begin_finish(&result_.fitted, first1_, first2_, shift_, variation_tenths_, &fit_.system,
+        deviation_.begin_finish(&result_.fitted, variation_tenths_, &fit_.system, &shared_.deviation,
                                 &result_.deviation);
         stage_ = Stage::kDeviation;
       } else {
@@ -293,13 +290,6 @@ bool CalibrationSession::step() {
       break;
   }
   return state_ != State::kFinishing;
-}
-
-CalibrationResult CalibrationSession::finish(CalibrationMethod method, int16_t variation_tenths) {
-  begin_finish(method, variation_tenths);
-  for (uint16_t guard = 0; guard < 1000 && !step(); ++guard) {
-  }
-  return result_;
 }
 
 }  // namespace compass

@@ -146,12 +146,6 @@ COMPASS_NOINLINE bool set_calibration(const SettingRow& row, const Sentence& in,
 // ---- SET: the value, parsed into a copy of the settings. False after an
 // error reply.
 
-// NAME,RANGE for a value that parses but is not allowed; false.
-bool range_error(const SettingRow& row, nmea::SentenceBuilder& r) {
-  error_reply(r, row.name, "RANGE");
-  return false;
-}
-
 COMPASS_NOINLINE bool set_value(const SettingRow& row, uint8_t which, const Sentence& in, uint8_t first,
                                 CommandContext& c, Settings& copy, nmea::SentenceBuilder& r) {
   const Field value = in.field(first);
@@ -173,14 +167,14 @@ COMPASS_NOINLINE bool set_value(const SettingRow& row, uint8_t which, const Sent
       return false;
     }
   }
-  // A number in the row's decimals, and its range (BAUD's is its own).
   int32_t v = 0;
-  const bool number = parse_fixed(value, row.decimals, v);
-  const bool in_range = v >= row.lo && v <= row.hi;
   switch (row.kind) {
     case ValueKind::kInteger:
-      if (!number) break;
-      if (!in_range) return range_error(row, r);
+      if (!parse_fixed(value, row.decimals, v)) break;
+      if (v < row.lo || v > row.hi) {
+        error_reply(r, row.name, "RANGE");
+        return false;
+      }
       write_field(copy, row, which, v);
       return true;
     case ValueKind::kMode:
@@ -191,7 +185,8 @@ COMPASS_NOINLINE bool set_value(const SettingRow& row, uint8_t which, const Sent
       } else if (value.is("VECTOR")) {
         copy.mode = HeadingMode::kVector;
       } else {
-        return range_error(row, r);
+        error_reply(r, row.name, "RANGE");
+        return false;
       }
       return true;
     case ValueKind::kVariation:
@@ -199,14 +194,20 @@ COMPASS_NOINLINE bool set_value(const SettingRow& row, uint8_t which, const Sent
         copy.manual_variation_set = false;
         return true;
       }
-      if (!number) break;
-      if (!in_range) return range_error(row, r);
+      if (!parse_fixed(value, 1, v)) break;
+      if (v < row.lo || v > row.hi) {
+        error_reply(r, row.name, "RANGE");
+        return false;
+      }
       copy.manual_variation_set = true;
       copy.manual_variation_tenths = static_cast<int16_t>(v);
       return true;
     case ValueKind::kBaud:
-      if (!number) break;
-      if (v != 4800 && v != 38400) return range_error(row, r);
+      if (!parse_fixed(value, 0, v)) break;
+      if (v != 4800 && v != 38400) {
+        error_reply(r, row.name, "RANGE");
+        return false;
+      }
       copy.baud = static_cast<uint32_t>(v);
       return true;
     case ValueKind::kSpeed:
@@ -215,8 +216,11 @@ COMPASS_NOINLINE bool set_value(const SettingRow& row, uint8_t which, const Sent
         c.speed.automatic();
         return true;
       }
-      if (!number) break;
-      if (!in_range) return range_error(row, r);
+      if (!parse_fixed(value, 1, v)) break;
+      if (v < row.lo || v > row.hi) {
+        error_reply(r, row.name, "RANGE");
+        return false;
+      }
       c.speed.by_hand(static_cast<uint16_t>(v));
       return true;
     case ValueKind::kCalData:
@@ -479,7 +483,8 @@ CommandAction handle_line(const char* line, uint8_t length, CommandContext& c,
                           nmea::SentenceBuilder& reply) {
   reply.clear();  // no reply unless one is built
   // Ours when it starts $PKMZC: only ours are answered, the rest read or ignored.
-  const bool ours = length >= 6 && Field{line, 6}.is("$PKMZC");
+  const bool ours = length >= 6 && line[0] == '$' && line[1] == 'P' && line[2] == 'K' &&
+                    line[3] == 'M' && line[4] == 'Z' && line[5] == 'C';
   Sentence in;
   const nmea::Framing framing = nmea::split(line, length, in);
   if (framing == nmea::Framing::kNotASentence) return CommandAction::kNone;

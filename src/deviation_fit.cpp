@@ -28,49 +28,64 @@ const char* deviation_status_name(DeviationStatus s) {
     case DeviationStatus::kSpeedVar: return "SPEEDVAR";
     case DeviationStatus::kNoFix: return "NOFIX";
     case DeviationStatus::kLarge: return "LARGE";
+    case DeviationStatus::kStorage: return "STORAGE";
   }
   return "?";
 }
 
 void DeviationSwing::start() {
-  for (uint8_t k = 0; k < kSectors; ++k) {
-    sector_[k] = Sector{};
-    count_[k] = 0;
-  }
+  // The records in storage are not cleared: a sector's is read only once
+  // this swing has kept a fix in it.
   fixes_ = 0;
+  fixed_ = SectorSet{};
+  held_ = 0;
+  unwritten_ = 0;
+  storage_fault_ = false;
 }
 
-void DeviationSwing::add_fix(int16_t u, int16_t v, uint16_t bearing_tenths, int32_t vn_cm_s,
-                             int32_t ve_cm_s) {
-  if (bearing_tenths >= kTenthsPerTurn) return;
+int8_t DeviationSwing::sector_for_fix(uint16_t bearing_tenths) {
+  if (bearing_tenths >= 3600u) return -1;
   const uint8_t k = static_cast<uint8_t>(bearing_tenths / 200u);
-  Sector& s = sector_[k];
-  if (count_[k] >= kPerSector) return;
-  // 16 fixes of |u| < 2^11, or of |v| <= 2000 cm/s, fit 16 bits.
-  s.u = static_cast<int16_t>(s.u + u);
-  s.v = static_cast<int16_t>(s.v + v);
-  s.vn = static_cast<int16_t>(s.vn + clamp_speed(vn_cm_s));
-  s.ve = static_cast<int16_t>(s.ve + clamp_speed(ve_cm_s));
-  ++count_[k];
-  if (fixes_ < 0xFFFF) ++fixes_;
+  if (held_ == k + 1u) return static_cast<int8_t>(k);
+  if (unwritten_ != 0) return -1;
+  held_ = static_cast<uint8_t>(k + 1u);
+  if (fixed_.has(k)) return static_cast<int8_t>(k | kLoad);
+  slot_ = FixRecord{};  // its words in storage are another swing's
+  fixed_.add(k);        // the fix that follows is kept: the record is empty
+  return static_cast<int8_t>(k);
 }
 
-void DeviationSwing::rescale() {
-  for (uint8_t k = 0; k < kSectors; ++k) {
-    sector_[k].u = static_cast<int16_t>(round_shift(sector_[k].u, 1));
-    sector_[k].v = static_cast<int16_t>(round_shift(sector_[k].v, 1));
-  }
+void DeviationSwing::add_fix(int16_t s1, int16_t s2, int32_t vn_cm_s, int32_t ve_cm_s) {
+  FixRecord& r = slot_;
+  if (r.fixes >= kPerSector) return;
+  // 16 fixes of |s| <= 2^15 fit 20 bits; of |v| <= 2000 cm/s, 16 bits.
+  r.s1 += s1;
+  r.s2 += s2;
+  r.vn = static_cast<int16_t>(r.vn + clamp_speed(vn_cm_s));
+  r.ve = static_cast<int16_t>(r.ve + clamp_speed(ve_cm_s));
+  ++r.fixes;
+  unwritten_ = kFixRecordWords;
+  ++fixes_;  // at most 16 a sector
 }
 
-void DeviationSwing::begin_finish(const SensorCalibration* cal, int16_t first1, int16_t first2,
-                                  uint8_t shift, int16_t variation_tenths, LinearSystem5* system,
-                                  DeviationResult* result) {
+int8_t DeviationSwing::record_to_load() {
+  if (stage_ > 1) return -1;
+  if (unwritten_ != 0) return -2;
+  held_ = 0;  // the slot is the finish's now; a sector without fixes is not read
+  return fixed_.has(index_) ? static_cast<int8_t>(index_) : int8_t{-1};
+}
+
+void DeviationSwing::begin_finish(const SensorCalibration* cal, int16_t variation_tenths, LinearSystem5* system,
+                                  Finish* memory, DeviationResult* result) {
   cal_ = cal;
-  first1_ = first1;
-  first2_ = first2;
-  shift_ = shift;
   variation_tenths_ = variation_tenths;
   system_ = system;
+  f_ = memory;
+  f_->sum_n = f_->sum_e = 0;
+  f_->covered = 0;
+  f_->speed_sum = 0;
+  f_->speed_lo = 0x7FFF;
+  f_->speed_hi = 0;
   result_ = result;
   *result_ = DeviationResult{};
   stage_ = 0;
@@ -83,43 +98,43 @@ void DeviationSwing::finish_with(DeviationStatus s) {
   stage_ = 0xFF;
 }
 
-void DeviationSwing::reduce_sector(uint8_t k) {
-  Sector& s = sector_[k];
-  if (count_[k] == 0) return;
-  const int32_t n = count_[k];
-  // The heading of the sector's mean signals, back in raw counts,
-  // calibrated, level.
-  const Vec2 b = apply_calibration_to_mean(*cal_, s.u, s.v, n, first1_, first2_, shift_);
+void DeviationSwing::add_current(uint8_t k, const FixRecord& r) {
+  if (!has_fixes(k)) return;
+  ++f_->covered;
+  f_->sum_n += div_round(r.vn, r.fixes);
+  f_->sum_e += div_round(r.ve, r.fixes);
+}
+
+void DeviationSwing::reduce_sector(uint8_t k, const FixRecord& r) {
+  if (!has_fixes(k)) return;
+  const int32_t n = r.fixes;
+  // The heading of the sector's mean signals, calibrated, level.
+  const Vec2 b = apply_calibration_to_mean(*cal_, r.s1, r.s2, n, 0, 0, 0);
   const int32_t heading_mdeg = atan2_mdeg(-b.y, b.x);
   // Through the water: the sum of ground velocities less n currents.
-  const int32_t wn = s.vn - n * result_->current_cm_s[0], we = s.ve - n * result_->current_cm_s[1];
+  const int32_t wn = r.vn - n * result_->current_cm_s[0], we = r.ve - n * result_->current_cm_s[1];
   const int32_t course_mdeg = atan2_mdeg(we, wn);
   const int32_t reference_cdeg = div_round(course_mdeg, 10) - int32_t{variation_tenths_} * 10;
-  const int32_t delta = diff_cdeg(reference_cdeg, div_round(heading_mdeg, 10));
   const SinCos h = sin_cos_q30(heading_mdeg);
-  s.u = to_q14(h.cos_q30);
-  s.v = to_q14(h.sin_q30);
-  s.vn = static_cast<int16_t>(delta);
-  s.ve = static_cast<int16_t>(isqrt64(static_cast<uint64_t>(mul_wide(wn, wn) + mul_wide(we, we))) /
-                              static_cast<uint32_t>(n));
+  Finish::Sector& s = f_->sector[f_->covered++];  // the sectors with fixes, in order
+  s.cos = to_q14(h.cos_q30);
+  s.sin = to_q14(h.sin_q30);
+  s.delta = static_cast<int16_t>(diff_cdeg(reference_cdeg, div_round(heading_mdeg, 10)));
+  const int16_t speed = static_cast<int16_t>(
+      isqrt64(static_cast<uint64_t>(mul_wide(wn, wn) + mul_wide(we, we))) / static_cast<uint32_t>(n));
+  f_->speed_sum += speed;
+  f_->speed_lo = speed < f_->speed_lo ? speed : f_->speed_lo;
+  f_->speed_hi = speed > f_->speed_hi ? speed : f_->speed_hi;
 }
 
 bool DeviationSwing::check_speed() {
-  int32_t sum = 0, lo = 0x7FFF, hi = 0, covered = 0;
-  for (uint8_t k = 0; k < kSectors; ++k) {
-    if (count_[k] == 0) continue;
-    const int32_t v = sector_[k].ve;
-    sum += v;
-    lo = v < lo ? v : lo;
-    hi = v > hi ? v : hi;
-    ++covered;
-  }
-  const int32_t mean = covered > 0 ? div_round(sum, covered) : 0;
+  const int32_t covered = f_->covered;
+  const int32_t mean = covered > 0 ? div_round(f_->speed_sum, covered) : 0;
   if (mean < kMinSpeedCmS) {
     finish_with(DeviationStatus::kSlow);
     return false;
   }
-  if ((hi - lo) * 5 > mean) {
+  if ((int32_t{f_->speed_hi} - f_->speed_lo) * 5 > mean) {
     finish_with(DeviationStatus::kSpeedVar);
     return false;
   }
@@ -141,14 +156,13 @@ void DeviationSwing::normal_row(uint8_t i) {
   // Each sector weighs the same. Entries: 18 products of Q14 values, below
   // 2^33; the right side: 18 products of Q14 and |delta| < 2^15, below 2^34.
   int64_t wide[LinearSystem5::kN + 1] = {};
-  for (uint8_t k = 0; k < kSectors; ++k) {
-    const Sector& s = sector_[k];
-    if (count_[k] == 0) continue;
+  for (uint8_t k = 0; k < f_->covered; ++k) {
+    const Finish::Sector& s = f_->sector[k];
     int16_t b[5];
-    basis(s.u, s.v, b);
+    basis(s.cos, s.sin, b);
     // |b| <= 2^14 and |delta| < 2^15: each product fits 32 bits.
     for (uint8_t j = 0; j < 5; ++j) wide[j] += int32_t{b[i]} * b[j];
-    wide[5] += int32_t{b[i]} * s.vn;
+    wide[5] += int32_t{b[i]} * s.delta;
   }
   system_->set_row(i, wide);
 }
@@ -156,17 +170,17 @@ void DeviationSwing::normal_row(uint8_t i) {
 void DeviationSwing::rotate_arguments(int32_t by_cdeg) {
   const SinCos r = sin_cos_q30(by_cdeg * 10);
   const int32_t rc = to_q14(r.cos_q30), rs = to_q14(r.sin_q30);
-  for (uint8_t k = 0; k < kSectors; ++k) {
-    Sector& s = sector_[k];
-    if (count_[k] == 0) continue;
-    const int32_t c = s.u, sn = s.v;
-    s.u = static_cast<int16_t>(round_shift(c * rc - sn * rs, 14));  // cos(h + A)
-    s.v = static_cast<int16_t>(round_shift(sn * rc + c * rs, 14));  // sin(h + A)
+  for (uint8_t k = 0; k < f_->covered; ++k) {
+    Finish::Sector& s = f_->sector[k];
+    const int32_t c = s.cos, sn = s.sin;
+    s.cos = static_cast<int16_t>(round_shift(c * rc - sn * rs, 14));  // cos(h + A)
+    s.sin = static_cast<int16_t>(round_shift(sn * rc + c * rs, 14));  // sin(h + A)
   }
 }
 
 uint8_t DeviationSwing::next_step_weight() const {
   switch (stage_) {
+    case 0: return index_ == 0 ? 3 : 0;  // 18 records read: in one pass, as one step
     case 1: return 6;  // a sector: two arctangents and a sine, 50 000 cycles
     case 3: return 5;  // a row of the normal equations over 18 sectors, 45 000
     case 4: return 2;
@@ -177,15 +191,14 @@ uint8_t DeviationSwing::next_step_weight() const {
 int64_t DeviationSwing::residual_sum_sq(int32_t& covered) const {
   int64_t sum_sq = 0;
   covered = 0;
-  for (uint8_t k = 0; k < kSectors; ++k) {
-    const Sector& s = sector_[k];
-    if (count_[k] == 0) continue;
+  for (uint8_t k = 0; k < f_->covered; ++k) {
+    const Finish::Sector& s = f_->sector[k];
     int16_t b[5];
-    basis(s.u, s.v, b);
+    basis(s.cos, s.sin, b);
     // Five products of |c| <= 9000 and |b| <= 2^14: below 2^31.
     int32_t model = 0;
     for (uint8_t j = 0; j < 5; ++j) model += int32_t{result_->coefficient_cdeg[j]} * b[j];
-    const int32_t e = s.vn - round_shift(model, 14);
+    const int32_t e = s.delta - round_shift(model, 14);
     sum_sq += mul_wide(e, e);  // |e| < 2^16: 18 of them well inside 64 bits
     ++covered;
   }
@@ -193,34 +206,37 @@ int64_t DeviationSwing::residual_sum_sq(int32_t& covered) const {
 }
 
 bool DeviationSwing::step() {
+  const FixRecord* record = &slot_;
   switch (stage_) {
-    case 0: {  // coverage, and the current
-      uint8_t covered = 0;
-      int32_t sum_n = 0, sum_e = 0;
-      for (uint8_t k = 0; k < kSectors; ++k) {
-        const Sector& s = sector_[k];
-        if (count_[k] == 0) continue;
-        ++covered;
-        sum_n += div_round(s.vn, count_[k]);
-        sum_e += div_round(s.ve, count_[k]);
+    case 0:  // coverage, and the current: a record a step
+      if (storage_fault_) {
+        finish_with(DeviationStatus::kStorage);
+        return true;
       }
+      add_current(index_, *record);
+      if (++index_ < kSectors) return false;
       if (fixes_ < kSectors) {
         finish_with(DeviationStatus::kNoFix);
         return true;
       }
-      if (covered < kMinSectors) {
-        finish_with(DeviationStatus::kTurn);
-        return true;
+      {
+        const uint8_t covered = f_->covered;
+        f_->covered = 0;  // the reduced sectors count again
+        if (covered < kMinSectors) {
+          finish_with(DeviationStatus::kTurn);
+          return true;
+        }
+        // Each sector's mean is within kMaxSpeedCmS, and so their mean.
+        result_->current_cm_s[0] =
+            static_cast<int16_t>(clamp32(div_round(f_->sum_n, covered), -kMaxSpeedCmS, kMaxSpeedCmS));
+        result_->current_cm_s[1] =
+            static_cast<int16_t>(clamp32(div_round(f_->sum_e, covered), -kMaxSpeedCmS, kMaxSpeedCmS));
       }
-      // Each sector's mean is within kMaxSpeedCmS, and so their mean.
-      result_->current_cm_s[0] = static_cast<int16_t>(clamp32(div_round(sum_n, covered), -kMaxSpeedCmS, kMaxSpeedCmS));
-      result_->current_cm_s[1] = static_cast<int16_t>(clamp32(div_round(sum_e, covered), -kMaxSpeedCmS, kMaxSpeedCmS));
       stage_ = 1;
       index_ = 0;
       return false;
-    }
     case 1:  // one sector a step: heading, course through water, delta
-      reduce_sector(index_);
+      reduce_sector(index_, *record);
       if (++index_ == kSectors) stage_ = 2;
       return false;
     case 2:

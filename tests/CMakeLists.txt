@@ -95,6 +95,13 @@ foreach(licence free pro)
       --max-words 16384 --work ${CMAKE_BINARY_DIR}/xc16-bound-${licence})
   set_tests_properties(Budget.Flash.${licence} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endforeach()
+# The stack's reserve (cmake/dspic_stack.cmake) guards the RAM at link
+# time: the image links in the part's 2 KB with it, and 100 B more of
+# static RAM is refused.
+add_test(NAME Budget.StackReserve
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/bench/dspic_flash_xc16.py --check-stack-reserve
+    --work ${CMAKE_BINARY_DIR}/xc16-stack)
+set_tests_properties(Budget.StackReserve PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS xc16)
 add_test(NAME Budget.Cpu COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/budgets.py --check-cpu)
 set_tests_properties(Budget.Cpu PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED avr_proxy_images)
 

@@ -166,6 +166,8 @@ def table():
                  f"part's default, {graph_nested} B", "—"))
     frames = free["stack"]
     stack = max(painted, graph, frames["deepest_bytes"])
+    global STACK_RESERVE
+    STACK_RESERVE = stack_reserve_for(stack)
     static = free["ram_static_bytes"]
     total = static + stack
     verdict = ("within" if total <= RAM_BUDGET else
@@ -180,6 +182,11 @@ def table():
                  f"painted high-water mark ({painted} B, {deepest})",
                  f"{static:,} + {stack} = {total:,} B: {verdict} (static in clang's MSP430 layout: "
                  f"{dspic_static_ram():,} B)", f"{RAM_BUDGET_ESTIMATOR:,} B (goal {RAM_BUDGET:,} B)"))
+    rows.append(("dsPIC30F4012 stack's reserve, the link's --stack (cmake/dspic_stack.cmake): the deepest estimate "
+                 "and a margin, so that xc16-ld, given the part's 2 KB, refuses an image whose static RAM grows into "
+                 "it (ctest Budget.StackReserve: 100 B more is refused)",
+                 f"{STACK_RESERVE} B = {stack} + {STACK_RESERVE - stack}; with the linker's 16 B guard band, "
+                 f"{DSPIC_RAM - static - STACK_RESERVE - 16:,} B of RAM to spare", f"{DSPIC_RAM:,} B"))
     for name, what in (IMAGES[1], IMAGES[3]):
         _, sections = reps[name]
         code = sections.get(".text", 0) + sections.get(".data", 0) - stream_table_bytes("vector_seaway_short")
@@ -230,6 +237,32 @@ def check_cpu():
     return 1 if failed else 0
 
 
+STACK_CMAKE = os.path.join(ROOT, "cmake", "dspic_stack.cmake")
+STACK_RESERVE = None
+
+
+def stack_reserve_for(deepest):
+    """The link's --stack: the deepest estimate and the stated margin, even."""
+    margin = int(re.search(r"set\(DSPIC_STACK_MARGIN (\d+)\)", open(STACK_CMAKE).read()).group(1))
+    return (deepest + margin + 1) // 2 * 2
+
+
+def write_or_check_reserve(check):
+    """cmake/dspic_stack.cmake's reserve, derived from the estimates: written,
+    or (--check) held to them. 0 when it is what they give."""
+    text = open(STACK_CMAKE).read()
+    made = re.sub(r"set\(DSPIC_STACK_RESERVE \d+\)", f"set(DSPIC_STACK_RESERVE {STACK_RESERVE})", text)
+    if made == text:
+        return 0
+    if check:
+        print(f"budgets: cmake/dspic_stack.cmake's DSPIC_STACK_RESERVE is not the estimates' {STACK_RESERVE} B: "
+              "run tools/budgets.sh", file=sys.stderr)
+        return 1
+    open(STACK_CMAKE, "w").write(made)
+    print(f"cmake/dspic_stack.cmake: DSPIC_STACK_RESERVE {STACK_RESERVE}")
+    return 0
+
+
 def main():
     if "--check-cpu" in sys.argv:
         return check_cpu()
@@ -242,7 +275,8 @@ def main():
     check = "--check" in sys.argv
     if not check:
         print(host_timings())
-    return readme_blocks.write_or_check("budgets", text.rstrip("\n") + "\n", check, "budgets", "tools/budgets.sh")
+    reserve = write_or_check_reserve(check)
+    return readme_blocks.write_or_check("budgets", text.rstrip("\n") + "\n", check, "budgets", "tools/budgets.sh") or reserve
 
 
 if __name__ == "__main__":

@@ -50,6 +50,8 @@ stream::Row row_at_ms(uint32_t ms) {
 
 }  // namespace
 
+uint16_t Storage::cells_[Storage::kWords];
+
 uint32_t Clock::now_ms() {
   const uint8_t sreg = SREG;
   cli();

@@ -50,11 +50,18 @@ struct CycleCounter {
   static uint32_t now();
 };
 
-// The proxy keeps no settings: every power-up is a first one.
+// The data EEPROM in RAM: a calibration swing keeps its sector records
+// there, as the part does. Nothing survives a power-up, so every power-up
+// is a first one. Kept complemented, so that zeroed RAM reads erased.
 struct Storage {
   static constexpr uint16_t kWords = 512;
-  static uint16_t read(uint16_t) { return 0xFFFF; }
-  static bool write(uint16_t, uint16_t) { return false; }
+  static uint16_t read(uint16_t i) { return i < kWords ? static_cast<uint16_t>(~cells_[i]) : 0xFFFF; }
+  static bool write(uint16_t i, uint16_t v) {
+    if (i >= kWords) return false;
+    cells_[i] = static_cast<uint16_t>(~v);
+    return true;
+  }
+  static uint16_t cells_[kWords];
 };
 
 struct Board {

@@ -76,6 +76,8 @@ class CalibrationSession {
   bool active() const { return state_ == State::kCollecting; }
   bool finishing() const { return state_ == State::kFinishing; }
   uint16_t samples() const { return n_; }
+  // The sectors with samples: while collecting only (a finish's deviation
+  // fit takes their memory; begin_finish keeps the count in the result).
   uint8_t sectors_covered() const;
   // The same as it will be once a sample at this bearing is added (a
   // sample taken and not yet added counts).
@@ -85,26 +87,55 @@ class CalibrationSession {
   // only sorts the sample into its sector. Past kMaxSamples, samples are
   // ignored. The caller chooses the rate (a few per second suffice).
   void add(int16_t s1, int16_t s2, uint16_t bearing_tenths);
-  // A GNSS fix during the swing (deviation_fit.h).
-  void add_fix(int16_t s1, int16_t s2, uint16_t bearing_tenths, int32_t vn_cm_s, int32_t ve_cm_s);
+  // A GNSS fix during the swing (deviation_fit.h), whose sector's record
+  // is in the board's `Storage` (static read(word) and write(word, value)).
+  template <class Storage>
+  void add_fix(Storage, int16_t s1, int16_t s2, uint16_t bearing_tenths, int32_t vn_cm_s, int32_t ve_cm_s) {
+    if (state_ != State::kCollecting || n_ == 0) return;  // the samples' origin comes first
+    const int8_t k = deviation_.sector_for_fix(bearing_tenths);
+    if (k < 0) return;
+    if (k & DeviationSwing::kLoad) deviation_.load<Storage>(static_cast<uint8_t>(k & ~DeviationSwing::kLoad));
+    deviation_.add_fix(s1, s2, vn_cm_s, ve_cm_s);
+  }
+  // A fix's record waits to be written; one word of it written (true).
+  bool write_waiting() const { return deviation_.write_waiting(); }
+  template <class Storage>
+  bool write_back(Storage s) {
+    return deviation_.write_back(s);
+  }
 
   // The finish in steps: begin_finish, then step() until it returns true
   // (each step bounded, a few thousand operations), then result().
   void begin_finish(CalibrationMethod method, int16_t variation_tenths);
-  bool step();
+  template <class Storage>
+  bool step(Storage) {
+    const int8_t k = state_ == State::kFinishing && stage_ == Stage::kDeviation ? deviation_.record_to_load() : -1;
+    if (k == -2) return false;  // the record in use is not written yet
+    if (k >= 0) deviation_.load<Storage>(static_cast<uint8_t>(k));
+    return step();
+  }
   // What the next step costs, in units of about 10 000 AVR cycles (measured
   // on the proxy, tools/bench): the firmware runs steps between two control
   // cycles while their sum fits its budget, and always at least one.
   uint8_t next_step_weight() const;
   const CalibrationResult& result() const { return result_; }
-  // All steps at once, for tests and tools.
-  CalibrationResult finish(CalibrationMethod method, int16_t variation_tenths = 0);
+  // All steps at once, the writes between them, for tests and tools.
+  template <class Storage>
+  CalibrationResult finish(Storage s, CalibrationMethod method, int16_t variation_tenths = 0) {
+    begin_finish(method, variation_tenths);
+    for (uint16_t guard = 0; guard < 1000 && !step(s); ++guard) {
+      while (write_back(s)) {
+      }
+    }
+    return result_;
+  }
 
  private:
   enum class State : uint8_t { kIdle, kCollecting, kFinishing };
   enum class Stage : uint8_t {
     kCheck, kPaper, kShift, kNormal, kSolve, kConic, kGates, kResidual, kDeviation
   };
+  bool step();  // with the record a deviation step reads loaded
   void rescale();
   // u, v of a raw sample, rescaling the sums first if it falls outside.
   void to_samples(int16_t s1, int16_t s2, int32_t& u, int32_t& v);
@@ -126,24 +157,32 @@ class CalibrationSession {
     int64_t sums[conic::kSums];
     LinearSystem5 system;
   } fit_{};
-  // Per sector: the sums of u and v over its first kSectorSamples samples
-  // (|u| < 2^11, so 16 of them fit 16 bits), and their count.
   static constexpr uint8_t kSectorSamples = 16;
-  int16_t sector_u_[kSectors] = {};
-  int16_t sector_v_[kSectors] = {};
-  uint8_t sector_n_[kSectors] = {};
-  // The paper's extremes, in raw counts, and sensor 2 where sensor 1 peaks.
-  int16_t min1_ = 0, max1_ = 0, min2_ = 0, max2_ = 0;
-  int32_t s2_sum_at_max1_ = 0, s2_sum_at_min1_ = 0;
-  uint16_t ties_at_max1_ = 0, ties_at_min1_ = 0;
+  // What the swing and its fit need until the deviation fit, and what the
+  // deviation fit needs after, share one memory.
+  union Shared {
+    struct Collect {
+      // Per sector: the sums of u and v over its first kSectorSamples
+      // samples (|u| < 2^11, so 16 of them fit 16 bits), and their count.
+      int16_t sector_u[kSectors];
+      int16_t sector_v[kSectors];
+      uint8_t sector_n[kSectors];
+      // The paper's extremes, in raw counts, and sensor 2 where sensor 1 peaks.
+      int16_t min1, max1, min2, max2;
+      int32_t s2_sum_at_max1, s2_sum_at_min1;
+      uint16_t ties_at_max1, ties_at_min1;
+      // The conic's centre, and the residual's sums.
+      int32_t c1, c2;
+      int64_t misfit_sum;
+      uint8_t misfit_sectors;
+    } collect;
+    DeviationSwing::Finish deviation;
+  } shared_{};
   // The finish.
   CalibrationMethod method_ = CalibrationMethod::kPaperMinMax;
   Stage stage_ = Stage::kCheck;
   uint8_t index_ = 0, solve_k_ = 0, solve_i_ = 0;
-  int32_t c1_ = 0, c2_ = 0;
   int16_t variation_tenths_ = 0;
-  int64_t misfit_sum_ = 0;
-  uint8_t misfit_sectors_ = 0;
   DeviationSwing deviation_;
   CalibrationResult result_{};
 };

@@ -31,6 +31,7 @@ enum class DeviationStatus : uint8_t {
   kSpeedVar,  // speed through water varying more than 20 %
   kNoFix,     // fixes arrived, but too few to fit (or the fit failed)
   kLarge,     // a coefficient beyond 90 degrees: not a deviation, a wrong input
+  kStorage,   // a fix's record could not be written to the EEPROM
 };
 const char* deviation_status_name(DeviationStatus s);
 
@@ -41,6 +42,31 @@ struct DeviationResult {
   int16_t current_cm_s[2];      // north, east; within +/-kMaxSpeedCmS
 };
 
+// A sector's fixes, kept in the data EEPROM during the swing (8 words):
+// in RAM the 18 took 162 bytes, a twelfth of the part's, for the minutes
+// of one commissioning. Reading the EEPROM is immediate; the
+// record a fix changed goes back a word a background pass, as a save does.
+struct FixRecord {
+  int32_t s1, s2;  // the raw signals' sums: below 2^19
+  int16_t vn, ve;  // the ground velocity's sums, cm/s
+  uint16_t fixes;
+  uint16_t unused;  // the same size on every part, 32-bit alignment or not
+};
+constexpr uint8_t kFixRecordWords = sizeof(FixRecord) / 2u;
+static_assert(sizeof(FixRecord) == 16, "eight words, no padding");
+// Where the 18 records start in the storage's words: after the settings'
+// first copy, within the first half (persistence.h checks it).
+constexpr uint16_t kFixRecordBase = 96;
+constexpr uint16_t kFixRecordsWords = 18u * kFixRecordWords;
+
+// A set of the 18 sectors, a bit each in bytes: the dsPIC has no 32-bit
+// shift instruction, so a byte's bit is the cheaper test.
+struct SectorSet {
+  uint8_t bits[3];
+  bool has(uint8_t k) const { return (bits[k >> 3] >> (k & 7u)) & 1u; }
+  void add(uint8_t k) { bits[k >> 3] = static_cast<uint8_t>(bits[k >> 3] | (1u << (k & 7u))); }
+};
+
 class DeviationSwing {
  public:
   static constexpr uint8_t kSectors = 18;
@@ -49,43 +75,94 @@ class DeviationSwing {
   static constexpr int32_t kMaxSpeedCmS = 2000;   // 20 m/s: a swing is slow
   static constexpr int32_t kMaxCoefficientCdeg = 9000;
 
+  // What the finish keeps, in memory the session lends it (calibration.h):
+  // for each sector with fixes, in order, cos h' and sin h' (Q14) and
+  // delta (cdeg); the sums of the sectors' mean ground velocities, and of
+  // their speeds through the water, with the extremes.
+  struct Finish {
+    struct Sector {
+      int16_t cos, sin, delta;
+    } sector[kSectors];
+    uint8_t covered;  // sectors with fixes: counted, then kept
+    int32_t sum_n, sum_e;
+    int32_t speed_sum;
+    int16_t speed_lo, speed_hi;
+  };
+
   void start();
   uint16_t fixes() const { return fixes_; }
-  // A fix: the signals in sample units (|u|, |v| < 2^11) and the module's
-  // bearing now, and the ground velocity (cm/s, north and east) brought to now.
-  void add_fix(int16_t u, int16_t v, uint16_t bearing_tenths, int32_t vn_cm_s, int32_t ve_cm_s);
-  // The session's samples were halved: halve the signals' sums too.
-  void rescale();
 
-  // The finish, a bounded step at a time: begin (with the sample units'
-  // origin and shift, the new calibration, the solver to use and where the
-  // outcome goes), then step() until it returns true.
-  void begin_finish(const SensorCalibration* cal, int16_t first1, int16_t first2, uint8_t shift,
-                    int16_t variation_tenths, LinearSystem5* system, DeviationResult* result);
+  // Fixes go into the record of the sector of the module's bearing. The
+  // records are in the board's `Storage` (static read(word) and
+  // write(word, value)); the one in use is in RAM.
+  //
+  // The sector of a fix: -1 when it is not kept (a bearing off the circle,
+  // or the record in use, of another sector, still waits to be written: a
+  // save holds the EEPROM); with kLoad set when its record must first be
+  // loaded from storage (load), then add_fix.
+  static constexpr int8_t kLoad = 0x40;
+  int8_t sector_for_fix(uint16_t bearing_tenths);
+  template <class Storage>
+  void load(uint8_t k) {
+    uint16_t* words = reinterpret_cast<uint16_t*>(&slot_);
+    for (uint8_t j = 0; j < kFixRecordWords; ++j) words[j] = Storage::read(static_cast<uint16_t>(record_address(k) + j));
+  }
+  // A fix for the record in use: the raw signals, and the ground velocity
+  // (cm/s, north and east) brought to now.
+  void add_fix(int16_t s1, int16_t s2, int32_t vn_cm_s, int32_t ve_cm_s);
+  // The record's words wait to be written.
+  bool write_waiting() const { return unwritten_ != 0; }
+  // One word written back (true), or none waits. A word that cannot be
+  // written leaves the deviation fit refused (STORAGE).
+  template <class Storage>
+  bool write_back(Storage) {
+    if (unwritten_ == 0) return false;
+    const uint8_t j = static_cast<uint8_t>(kFixRecordWords - unwritten_--);
+    if (!Storage::write(static_cast<uint16_t>(record_address(static_cast<uint8_t>(held_ - 1u)) + j),
+                        reinterpret_cast<const uint16_t*>(&slot_)[j])) {
+      storage_fault_ = true;
+    }
+    return true;
+  }
+
+  // The finish, a bounded step at a time: begin (with the new
+  // calibration, the solver to use, the memory lent and where the outcome
+  // goes), then step() until it returns true. Before
+  // each step, the record it reads: -2 while the record in use waits to be
+  // written (the step waits), -1 none or an empty one, else the sector to
+  // load.
+  void begin_finish(const SensorCalibration* cal, int16_t variation_tenths, LinearSystem5* system, Finish* memory,
+                    DeviationResult* result);
+  int8_t record_to_load();
   bool step();
   uint8_t next_step_weight() const;  // as CalibrationSession's
 
  private:
-  struct Sector {
-    int16_t u, v;    // sums of signals; at the finish: cos h', sin h' (Q14)
-    int16_t vn, ve;  // sums of ground velocity; at the finish: delta (cdeg), speed through water
-  };
-  void reduce_sector(uint8_t k);
+  static uint16_t record_address(uint8_t k) {
+    return static_cast<uint16_t>(kFixRecordBase + uint16_t{k} * kFixRecordWords);
+  }
+  bool has_fixes(uint8_t k) const { return fixed_.has(k); }
+  void add_current(uint8_t k, const FixRecord& r);
+  void reduce_sector(uint8_t k, const FixRecord& r);
   bool check_speed();
   void normal_row(uint8_t i);
   void rotate_arguments(int32_t by_cdeg);
   void finish_with(DeviationStatus s);
   int64_t residual_sum_sq(int32_t& covered) const;  // cdeg^2, over the sectors with fixes
 
-  Sector sector_[kSectors] = {};
-  uint8_t count_[kSectors] = {};  // fixes in each (apart: the sectors pack to 8 bytes)
   uint16_t fixes_ = 0;
+  SectorSet fixed_{};  // the sectors with fixes
+  // The record in use (sector + 1; 0: none), and how many of its words,
+  // the last ones, wait to be written. In the finish, the record a step reads.
+  FixRecord slot_{};
+  uint8_t held_ = 0;
+  uint8_t unwritten_ = 0;
+  bool storage_fault_ = false;
   // The finish.
   const SensorCalibration* cal_ = nullptr;
   LinearSystem5* system_ = nullptr;
+  Finish* f_ = nullptr;
   DeviationResult* result_ = nullptr;
-  int16_t first1_ = 0, first2_ = 0;
-  uint8_t shift_ = 0;
   int16_t variation_tenths_ = 0;
   uint8_t stage_ = 0, index_ = 0, pass_ = 0, solve_k_ = 0, solve_i_ = 0;
 };

@@ -107,7 +107,8 @@ struct FirmwareSettings {
 template <class Board>
 class Firmware : private FirmwareSettings, private FirmwareState {
   static_assert(port::check_board<Board>(), "the board provides every port");
-  using Store = SettingsStore<typename Board::Storage>;
+  using Storage = typename Board::Storage;
+  using Store = SettingsStore<Storage>;
 
  public:
   // Zero: a firmware that has not started. boot() or restart() starts it.
@@ -191,7 +192,11 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   const CalibrationResult& calibration_result() const { return calibration_.result(); }
   CalibrationResult finish_calibration(CalibrationMethod method) {
     request_finish(method);
-    while (pending_finish_ != PendingFinish::kNone) finish_step();
+    while (pending_finish_ != PendingFinish::kNone) {
+      finish_step();
+      while (calibration_.write_back(Storage{})) {
+      }
+    }
     return calibration_.result();
   }
 
@@ -302,9 +307,13 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       if (!finish_stepped_) {
         finish_stepped_ = true;
         finish_step();
+      } else {
+        swing_write_step();  // after the step: the finish keeps the cycles' pace
       }
     } else if (store_.busy()) {
       save_step();  // lines wait in the receive ring until the save ends
+    } else if (calibration_.write_waiting()) {
+      swing_write_step();
     } else if (reboot_pending_) {
       if (Board::Serial::idle()) Board::reset();  // the reply has gone
     } else if (Board::Serial::tx_free() >= kReplyRoom) {
@@ -322,6 +331,9 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       reply_waiting_ = Board::Serial::rx_waiting();
     }
   }
+
+  // A word of a swing's fix record to the EEPROM (deviation_fit.h).
+  COMPASS_NOINLINE void swing_write_step() { (void)calibration_.write_back(Storage{}); }
 
   COMPASS_NOINLINE void take_sample() {
     sample_.due = false;
@@ -363,7 +375,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       if (w > budget && budget != kFinishBudget) return;
       budget = static_cast<uint8_t>(w > budget ? 0 : budget - w);
       ++finish_steps_;
-      if (calibration_.step()) break;
+      if (calibration_.step(Storage{})) break;
     }
     pending_finish_ = PendingFinish::kNone;
     finished(calibration_.result());
@@ -410,9 +422,11 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     r.start("PK", "MZR");
     r.text_field("DEV");
     r.text_field(deviation_status_name(d.status));
-    for (uint8_t j = 0; j < 6; ++j) {
-      r.fixed_or_null_field(d.status == DeviationStatus::kOk, j < 5 ? d.coefficient_cdeg[j] : d.rms_cdeg, 2);
-    }
+    // A to E, then the rms: consecutive fields.
+    static_assert(offsetof(DeviationResult, rms_cdeg) == offsetof(DeviationResult, coefficient_cdeg) + 5 * sizeof(int16_t),
+                  "the rms follows the coefficients");
+    const int16_t* values = d.coefficient_cdeg;
+    for (uint8_t j = 0; j < 6; ++j) r.fixed_or_null_field(d.status == DeviationStatus::kOk, values[j], 2);
     r.finish();
   }
 
@@ -531,7 +545,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     const SinCos c = sin_cos_q30(wrap_cdeg(fix.course_cdeg + static_cast<int32_t>(turned_cdeg)) * 10);
     const int32_t vn = mul_shift<30>(fix.speed_cm_s, c.cos_q30);
     const int32_t ve = mul_shift<30>(fix.speed_cm_s, c.sin_q30);
-    calibration_.add_fix(last_front_.sensor1, last_front_.sensor2, last_front_.bearing_tenths, vn, ve);
+    calibration_.add_fix(Storage{}, last_front_.sensor1, last_front_.sensor2, last_front_.bearing_tenths, vn, ve);
   }
 
   static constexpr uint8_t kReplyRoom = nmea::kMaxSentenceLength;

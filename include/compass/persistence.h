@@ -14,6 +14,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "compass/deviation_fit.h"
 #include "compass/settings.h"
 
 namespace compass {
@@ -53,6 +54,10 @@ constexpr uint16_t kHeaderWords = 3u;  // layout, fingerprint, sequence
 constexpr uint16_t kSlotWords = kSettingsWords + kHeaderWords + 1u;  // ..., CRC
 constexpr uint16_t kSlotBase[2] = {0, 256};  // two halves of the 512 words
 static_assert(kSlotWords <= 256, "a copy fits half the EEPROM");
+// A calibration swing's fix records sit between the first copy and the
+// second (deviation_fit.h).
+static_assert(kFixRecordBase >= kSlotBase[0] + kSlotWords && kFixRecordBase + kFixRecordsWords <= kSlotBase[1],
+              "the swing's records clear both copies");
 
 // The settings as words, little-endian bytes, the last byte padded with 0.
 inline uint16_t settings_word(const Settings& s, uint16_t i) {

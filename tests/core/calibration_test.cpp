@@ -5,14 +5,17 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 
 #include "compass/trig.h"
 #include "field_model.h"
+#include "ram_storage.h"
 
 namespace compass {
 namespace {
 
+using testsupport::RamStorage;
 using testsupport::SensorErrors;
 
 constexpr double kFieldCounts = 1000;  // the module's level field amplitude
@@ -33,7 +36,7 @@ CalibrationResult swing(const SensorErrors& e, double noise, CalibrationMethod m
           static_cast<int16_t>(std::lround(s2 + (noise > 0 ? n(rng) : 0))),
           static_cast<uint16_t>(std::lround(h * 10)) % 3600);
   }
-  return s.finish(m);
+  return s.finish(RamStorage{}, m);
 }
 
 // Worst level heading error over a turn, with the calibration applied.
@@ -98,7 +101,7 @@ TEST(Calibration, RefusesAPartialSwingOrTooFewSamples) {
   EXPECT_EQ(swing(kErrors, 3.0, CalibrationMethod::kEllipseFit, 360, 40).verdict,
             CalibrationVerdict::kTooFewSamples);
   CalibrationSession never;
-  EXPECT_EQ(never.finish(CalibrationMethod::kEllipseFit).verdict, CalibrationVerdict::kNotStarted);
+  EXPECT_EQ(never.finish(RamStorage{}, CalibrationMethod::kEllipseFit).verdict, CalibrationVerdict::kNotStarted);
 }
 
 TEST(Calibration, RefusesSamplesThatAreNotAnEllipse) {
@@ -110,7 +113,7 @@ TEST(Calibration, RefusesSamplesThatAreNotAnEllipse) {
   for (int i = 0; i < 720; ++i) {
     s.add(static_cast<int16_t>(d(rng)), static_cast<int16_t>(d(rng)), static_cast<uint16_t>(i * 5 % 3600));
   }
-  const auto r = s.finish(CalibrationMethod::kEllipseFit);
+  const auto r = s.finish(RamStorage{}, CalibrationMethod::kEllipseFit);
   EXPECT_TRUE(r.verdict == CalibrationVerdict::kNotAnEllipse || r.verdict == CalibrationVerdict::kPoorFit)
       << int(r.verdict);
 }
@@ -121,6 +124,112 @@ TEST(Calibration, LargeSignalsAndOffsetsStayInRange) {
   const auto r = swing(big, 5.0, CalibrationMethod::kEllipseFit, 360, 2048);
   ASSERT_EQ(r.verdict, CalibrationVerdict::kOk);
   EXPECT_LT(level_error(r.calibration(), big), 0.2);
+}
+
+// ---- A GNSS-referenced swing, its fixes' records in storage (deviation_fit.h)
+
+namespace gnss {
+
+constexpr double kMountingDeg = 3.0;  // the module reads this much less than the ship's true heading
+constexpr double kSpeedCmS = 300;     // about 6 kn over the ground, no current
+
+struct Swing {
+  CalibrationResult result;
+  uint16_t fixes_kept = 0;
+};
+
+// A clean level swing of 720 samples, with a fix every fifth sample (every
+// 18 sample times a sector at this rate: several a sector, and the 400
+// degrees revisit the first ones). The GNSS course is the ship's heading;
+// the module sees it less kMountingDeg, so the fit's A is +kMountingDeg.
+// `each_write` runs the writes between two fixes, as the firmware's
+// background passes do; without it every record's words wait.
+Swing run(bool each_write, int16_t variation_tenths = 0) {
+  CalibrationSession s;
+  s.start();
+  for (int i = 0; i < 800; ++i) {
+    const double ship = std::fmod(17 + 400.0 * i / 800, 360.0);
+    const double module = std::fmod(ship - kMountingDeg + 360.0, 360.0);
+    double s1, s2;
+    testsupport::sensors(testsupport::body_field(kFieldCounts, 53, module, 0, 0), kErrors, s1, s2);
+    const auto a = static_cast<int16_t>(std::lround(s1)), b = static_cast<int16_t>(std::lround(s2));
+    const auto bearing = static_cast<uint16_t>(std::lround(module * 10) % 3600);
+    s.add(a, b, bearing);
+    if (i % 5 == 0) {
+      const double true_course = ship + variation_tenths / 10.0;  // the variation turns magnetic to true
+      s.add_fix(RamStorage{}, a, b, bearing, std::lround(kSpeedCmS * std::cos(testsupport::rad(true_course))),
+                std::lround(kSpeedCmS * std::sin(testsupport::rad(true_course))));
+      if (each_write) {
+        while (s.write_back(RamStorage{})) {
+        }
+      }
+    }
+  }
+  Swing out;
+  out.result = s.finish(RamStorage{}, CalibrationMethod::kEllipseFit, variation_tenths);
+  return out;
+}
+
+}  // namespace gnss
+
+TEST(GnssSwing, TheFixRecordsInStorageGiveTheMountingOffset) {
+  RamStorage::erase();
+  const gnss::Swing g = gnss::run(true);
+  ASSERT_EQ(g.result.verdict, CalibrationVerdict::kOk);
+  ASSERT_TRUE(g.result.deviation_fitted);
+  ASSERT_EQ(g.result.deviation.status, DeviationStatus::kOk);
+  std::printf("GNSS swing: A %.2f deg (set %.2f), rms %.2f deg\n", g.result.deviation.coefficient_cdeg[0] / 100.0,
+              gnss::kMountingDeg, g.result.deviation.rms_cdeg / 100.0);
+  EXPECT_NEAR(g.result.deviation.coefficient_cdeg[0] / 100.0, gnss::kMountingDeg, 0.2);
+  EXPECT_NEAR(g.result.deviation.current_cm_s[0], 0, 5);
+  EXPECT_NEAR(g.result.deviation.current_cm_s[1], 0, 5);
+  // With a variation the reference is magnetic: the same A.
+  RamStorage::erase();
+  const gnss::Swing west = gnss::run(true, -35);
+  ASSERT_EQ(west.result.deviation.status, DeviationStatus::kOk);
+  EXPECT_NEAR(west.result.deviation.coefficient_cdeg[0] / 100.0, gnss::kMountingDeg, 0.2);
+}
+
+TEST(GnssSwing, OnlyTheRecordsWordsAreWrittenAndEachFixWritesAtMostARecord) {
+  RamStorage::erase();
+  const gnss::Swing g = gnss::run(true);
+  ASSERT_EQ(g.result.deviation.status, DeviationStatus::kOk);
+  // 160 fixes, 16 kept a sector at most: each kept fix writes its record's 8 words once.
+  EXPECT_GT(RamStorage::writes, 0u);
+  EXPECT_LE(RamStorage::writes, 160u * kFixRecordWords);
+  for (uint16_t w = 0; w < RamStorage::kWords; ++w) {
+    if (w >= kFixRecordBase && w < kFixRecordBase + kFixRecordsWords) continue;
+    EXPECT_EQ(RamStorage::cells[w], 0xFFFF) << "word " << w << " is outside the records";
+  }
+}
+
+TEST(GnssSwing, AnEarlierSwingsRecordsAreNotRead) {
+  RamStorage::erase();
+  const gnss::Swing clean = gnss::run(true);
+  // The same swing over storage full of another swing's words.
+  RamStorage::erase();
+  for (uint16_t w = kFixRecordBase; w < kFixRecordBase + kFixRecordsWords; ++w) RamStorage::cells[w] = 0x5A5A;
+  const gnss::Swing stale = gnss::run(true);
+  EXPECT_EQ(std::memcmp(&clean.result.deviation, &stale.result.deviation, sizeof(DeviationResult)), 0);
+}
+
+TEST(GnssSwing, AFixIsNotKeptWhileAnotherSectorsRecordWaitsToBeWritten) {
+  // Nothing written between fixes (a save holding the EEPROM): after the
+  // first sector's fixes, no other sector's is kept, and the fit says so.
+  RamStorage::erase();
+  const gnss::Swing g = gnss::run(false);
+  ASSERT_EQ(g.result.verdict, CalibrationVerdict::kOk);  // the ellipse needs no fix
+  EXPECT_EQ(g.result.deviation.status, DeviationStatus::kNoFix);
+}
+
+TEST(GnssSwing, AWordTheEepromRefusesRefusesTheDeviationNotTheCalibration) {
+  RamStorage::erase();
+  RamStorage::refuse_writes = true;
+  const gnss::Swing g = gnss::run(true);
+  RamStorage::refuse_writes = false;
+  ASSERT_EQ(g.result.verdict, CalibrationVerdict::kOk);
+  EXPECT_EQ(g.result.deviation.status, DeviationStatus::kStorage);
+  EXPECT_STREQ(deviation_status_name(g.result.deviation.status), "STORAGE");
 }
 
 }  // namespace

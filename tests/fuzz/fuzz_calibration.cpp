@@ -10,8 +10,11 @@
 
 #include "compass/calibration.h"
 #include "compass/settings.h"
+#include "ram_storage.h"
 
 namespace {
+
+using Storage = testsupport::RamStorage;
 
 int16_t take16(const uint8_t*& p, const uint8_t* end) {
   if (end - p < 2) return 0;
@@ -35,7 +38,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const uint16_t bearing = static_cast<uint16_t>(take16(p, end));
     if ((kind & 7u) == 0) {
       const int32_t vn = take16(p, end), ve = take16(p, end);
-      session.add_fix(s1, s2, bearing, vn, ve);
+      session.add_fix(Storage{}, s1, s2, bearing, vn, ve);
+      // As the firmware's background passes write a record between two
+      // fixes; every fourth is left waiting, so that fixes meet it too.
+      if (kind % 4u != 0) {
+        while (session.write_back(Storage{})) {
+        }
+      }
     } else {
       session.add(s1, s2, static_cast<uint16_t>(bearing % 3600u));
     }
@@ -44,8 +53,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       size > 0 && (data[0] & 1u) ? compass::CalibrationMethod::kPaperMinMax : compass::CalibrationMethod::kEllipseFit;
   session.begin_finish(method, static_cast<int16_t>(size % 301) - 150);
   uint16_t steps = 0;
-  while (!session.step()) {
-    if (++steps > 200) std::abort();  // the finish must be bounded
+  while (!session.step(Storage{})) {
+    if (++steps > 400) std::abort();  // the finish must be bounded
+    (void)session.write_back(Storage{});
   }
   const compass::CalibrationResult& r = session.result();
   if (r.verdict == compass::CalibrationVerdict::kOk && !compass::sensor_calibration_plausible(r.fitted)) {

@@ -11,7 +11,7 @@ seconds=${1:-20}
 out=${FUZZ_OUT:-$src/build/fuzz}
 mkdir -p "$out"
 flags=(-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
-       -I"$src/include" -I"$src/hal/host")
+       -I"$src/include" -I"$src/hal/host" -I"$src/tests/support")
 core=("$src"/src/*.cpp)
 clang++ "${flags[@]}" "$src/tests/fuzz/fuzz_commands.cpp" "${core[@]}" -o "$out/fuzz_commands"
 clang++ "${flags[@]}" "$src/tests/fuzz/fuzz_calibration.cpp" "${core[@]}" -o "$out/fuzz_calibration"

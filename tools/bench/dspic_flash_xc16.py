@@ -382,6 +382,7 @@ def output_section(mapfile, name):
 def measure(tools, level, work):
     objects, helpers, cpu_ops, crt0, ctors, main = build(tools, level, work)
     image, mapfile, undefined = link(tools, work, objects, helpers, cpu_ops, crt0)
+    inputs = [crt0, *objects.values(), cpu_ops, helpers]
     owner = {o: s for s, o in objects.items()}
     owner.update({helpers: "runtime helpers", cpu_ops: "cpu_ops.s", crt0: "crt0 allowance"})
     groups = {k: 0 for k in ("core", "hal", "runtime helpers", "cpu_ops.s", "crt0 allowance")}
@@ -420,7 +421,73 @@ def measure(tools, level, work):
         "undefined": undefined,
         "functions": functions,
         "map": mapfile,
+        "link_inputs": inputs,
     }
+
+
+# ------------------------------------------------------ the stack's reserve
+
+STACK_GUARD = 16
+
+
+def stack_reserve():
+    """(reserve, margin) in bytes, from cmake/dspic_stack.cmake."""
+    text = open(os.path.join(ROOT, "cmake", "dspic_stack.cmake")).read()
+    return (int(re.search(r"set\(DSPIC_STACK_RESERVE (\d+)\)", text).group(1)),
+            int(re.search(r"set\(DSPIC_STACK_MARGIN (\d+)\)", text).group(1)))
+
+
+def device_script(tools, work):
+    """The linker's own default script with the dsPIC30F4012's memories
+    (DS70135): 2 KB of RAM from 0x800, 16 K instruction words of flash
+    (0x8000 PC units, the vectors' 0x100 first) and the 1 KB data EEPROM at
+    0x7FFC00. The default's are a larger part's, so nothing overflows it."""
+    text = run([tools.ld, "--verbose", "-p30F4012"]).stdout
+    script = re.split(r"^={20,}$", text, flags=re.M)[1]
+    memories = [(r"data\s+\(a!xr\)\s*:\s*ORIGIN = 0x800,\s*LENGTH = [^\n]+", "data (a!xr) : ORIGIN = 0x800, LENGTH = 2048"),
+                (r"program \(xr\)\s*:\s*ORIGIN = 0x100,\s*LENGTH = [^\n]+", "program (xr) : ORIGIN = 0x100, LENGTH = (0x8000 - 0x100)"),
+                (r"eedata\s*:\s*ORIGIN = [^,]+,\s*LENGTH = [^\n]+", "eedata : ORIGIN = 0x7FFC00, LENGTH = 1024")]
+    for pattern, device in memories:
+        script, n = re.subn(pattern, device, script)
+        if n != 1:
+            raise SystemExit(f"dspic_flash_xc16: the linker's default script has no '{pattern}' to set")
+    path = os.path.join(work, "p30F4012_memories.gld")
+    open(path, "w").write(script)
+    return path
+
+
+def check_stack_reserve(tools, work, r):
+    """Links the image as XC-DSC's would, without --noinhibit-exec, in the
+    part's memories with the reserve: it must link, and an image with
+    100 B more of static RAM must be refused. 0 when both hold."""
+    reserve, margin = stack_reserve()
+    script = device_script(tools, work)
+    probe_s, probe_o = os.path.join(work, "ram_probe.s"), os.path.join(work, "ram_probe.o")
+    open(probe_s, "w").write("\t.section .bss\n\t.global _ram_probe\n_ram_probe:\t.space 100\n")
+    run([tools.as_, "-p30F4012", probe_s, "-o", probe_o])
+
+    def link_with(extra):
+        cmd = [tools.ld, "-p30F4012", f"--script={script}", "--gc-sections", "-e", "__reset",
+               f"--stack={reserve}", "--heap=0"]
+        for h in HANDLERS:
+            cmd += ["-u", "_" + h]
+        if extra:
+            cmd += ["-u", "_ram_probe"]
+        out = os.path.join(work, "image_reserved.elf" if not extra else "image_probe.elf")
+        p = subprocess.run(cmd + r["link_inputs"] + extra + ["-o", out], capture_output=True, text=True)
+        return p.returncode == 0, (p.stderr.strip().splitlines() or [""])[-1]
+
+    fits, why = link_with([])
+    # The linker gives the stack what RAM is left; it needs the reserve and
+    # its guard band (--stackguard, 16 B by default) there.
+    spare = PART_RAM - r["ram_static_bytes"] - reserve - STACK_GUARD
+    print(f"dsPIC30F4012 link with the stack's reserve, --stack={reserve} (the deepest estimate and {margin} B), "
+          f"in the part's {PART_RAM:,} B of RAM: static {r['ram_static_bytes']:,} B, the linker's guard band "
+          f"{STACK_GUARD} B, {spare:,} B to spare")
+    print(f"  the image: {'links' if fits else 'REFUSED: ' + why}")
+    grown, why_grown = link_with([probe_o])
+    print(f"  with 100 B more of static RAM: {'links (FAIL: the reserve does not guard it)' if grown else 'refused: ' + why_grown}")
+    return 0 if fits and not grown else 1
 
 
 # ------------------------------------------------------------ the stack
@@ -587,6 +654,9 @@ def main():
     ap.add_argument("--json", action="store_true", help="the figures as JSON on stdout")
     ap.add_argument("--work", help="where the intermediate files go (default build/xc16/O<level>)")
     ap.add_argument("--max-words", type=int, help="fail (exit 1) when the image's flash exceeds this many words")
+    ap.add_argument("--check-stack-reserve", action="store_true",
+                    help="link in the part's memories with cmake/dspic_stack.cmake's --stack, without "
+                         "--noinhibit-exec: fail unless the image links and 100 B more of static RAM does not")
     args = ap.parse_args()
     try:
         tools = Tools(toolchain())
@@ -603,12 +673,14 @@ def main():
         print("dspic_flash_xc16: the image has unresolved symbols: a helper is missing", file=sys.stderr)
         return 1
     if args.json:
-        print(json.dumps({k: v for k, v in r.items() if k != "functions"}, indent=1))
+        print(json.dumps({k: v for k, v in r.items() if k not in ("functions", "link_inputs")}, indent=1))
     else:
         report(r, args.list)
     if args.max_words is not None and r["total_words"] > args.max_words:
         print(f"FAIL: the image's flash, {r['total_words']:,} words, exceeds the bound of {args.max_words:,}")
         return 1
+    if args.check_stack_reserve:
+        return check_stack_reserve(tools, work, r)
     return 0
 
 
