@@ -273,6 +273,30 @@ class BackupRestore(LiveUnit):
         with open(os.path.join(self.dir.name, "now.json")) as f:
             return json.load(f)
 
+    def restore_changed(self, record, name, change):
+        """A copy of `record` whose answers go through `change` (answer ->
+        answer), restored with --yes: the copy, and the tool's run."""
+        changed = json.loads(json.dumps(record))
+        changed["answers"] = [change(a) for a in changed["answers"]]
+        path = os.path.join(self.dir.name, name + ".json")
+        with open(path, "w") as f:
+            json.dump(changed, f)
+        return changed, tool("--port", self.pty, "restore", path, "--yes")
+
+    def test_restore_sends_baud_first_and_restarts_the_unit_when_it_changes(self):
+        # Last of the class (by name): it leaves the unit at 38400 baud.
+        here = self.all_lines()
+        self.assertIn("BAUD,4800", here["answers"])
+        _, p = self.restore_changed(here, "fast", lambda a: "BAUD,38400" if a == "BAUD,4800" else a)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertIn("the line is now at 38400 baud", p.stdout)
+        self.assertIn("read back the same", p.stdout)
+        p = tool("--port", self.pty, "--baud", "38400", "send", "PKMZC,GET,BAUD")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("$PKMZR,BAUD,38400", p.stdout)
+        p = tool("--port", self.pty, "--baud", "38400", "send", "PKMZC,GET,RESET")
+        self.assertIn("$PKMZR,RESET,SWR", p.stdout)  # restarted by the restore
+
     def test_backup_defaults_restore_gives_the_same_get_all(self):
         p = tool("--port", self.pty, "send", "PKMZC,UNLOCK", *self.CHANGES)
         self.assertEqual(p.returncode, 0, p.stderr)
@@ -316,6 +340,38 @@ class BackupRestore(LiveUnit):
             self.assertIn(words, p.stderr)
             self.assertIn("not a backup" if change is None else "nothing sent", p.stderr)
         self.assertEqual(self.all_lines()["answers"], good["answers"])  # nothing changed
+
+    def test_a_set_the_bandwidth_refuses_first_is_sent_again_after_the_rest(self):
+        # At 4800 baud, HDM once a second beside the default HDT, THS and
+        # ROT is more than 80 % of the line; the backup turns those three
+        # off, but after HDM in GET,ALL's order.
+        here = self.all_lines()
+        self.assertIn("BAUD,4800", here["answers"])
+        wanted = {"SENT,HDM": "SENT,HDM,1000", "SENT,HDT": "SENT,HDT,0", "SENT,THS": "SENT,THS,0",
+                  "SENT,ROT": "SENT,ROT,0"}
+        quiet, p = self.restore_changed(here, "quiet", lambda a: wanted.get(",".join(a.split(",")[:2]), a))
+        order = [a for a in quiet["answers"] if a.startswith("SENT,")]
+        self.assertLess(order.index("SENT,HDM,1000"), order.index("SENT,HDT,0"))
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertRegex(p.stdout, r"SET,SENT,HDM,1000\*..? -> \$PKMZR,ERR,SENT,BANDWIDTH\*..? for now: sent again")
+        self.assertEqual(self.all_lines()["answers"], quiet["answers"])
+
+    def test_a_refused_set_stops_the_restore_saves_nothing_and_restarts_the_unit(self):
+        p = tool("--port", self.pty, "send", "PKMZC,UNLOCK", "PKMZC,SET,DIP,61.00", "PKMZC,SAVE")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        time.sleep(1.0)  # the save's words
+        saved = self.all_lines()
+        # A value beyond DIP's range, with good changes before and after it.
+        wrong = {"DIP,61.00": "DIP,95.00", "ALIGN,0.0": "ALIGN,5.0"}
+        _, p = self.restore_changed(saved, "refused",
+                                    lambda a: "ROTDAMP,3.0" if a.startswith("ROTDAMP,") else wrong.get(a, a))
+        self.assertEqual(p.returncode, 4, p.stdout + p.stderr)
+        self.assertIn("SET,DIP,95.00", p.stderr)
+        self.assertIn("ERR,DIP,RANGE", p.stderr)
+        self.assertIn("not saved, restarting the unit on its saved settings", p.stderr)
+        self.assertNotIn("saved\n", p.stdout)
+        # The restart took the unit back to what it had saved: nothing of the file stayed.
+        self.assertEqual(self.all_lines()["answers"], saved["answers"])
 
 
 if __name__ == "__main__":
