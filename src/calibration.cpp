@@ -277,8 +277,7 @@ bool CalibrationSession::step() {
         done(CalibrationVerdict::kPoorFit);
       } else if (deviation_.fixes() > 0) {
         result_.deviation_fitted = true;
-        deviation_.begin_finish(&result_.fitted, variation_tenths_, &fit_.system, &shared_.deviation,
-                                &result_.deviation);
+        deviation_.begin_finish(lent());
         stage_ = Stage::kDeviation;
       } else {
         done(CalibrationVerdict::kOk);
@@ -286,7 +285,7 @@ bool CalibrationSession::step() {
       break;
     }
     case Stage::kDeviation:
-      if (deviation_.step()) done(CalibrationVerdict::kOk);
+      if (deviation_.step(lent())) done(CalibrationVerdict::kOk);
       break;
   }
   return state_ != State::kFinishing;

@@ -75,67 +75,61 @@ int8_t DeviationSwing::record_to_load() {
   return fixed_.has(index_) ? static_cast<int8_t>(index_) : int8_t{-1};
 }
 
-void DeviationSwing::begin_finish(const SensorCalibration* cal, int16_t variation_tenths, LinearSystem5* system,
-                                  Finish* memory, DeviationResult* result) {
-  cal_ = cal;
-  variation_tenths_ = variation_tenths;
-  system_ = system;
-  f_ = memory;
-  f_->sum_n = f_->sum_e = 0;
-  f_->covered = 0;
-  f_->speed_sum = 0;
-  f_->speed_lo = 0x7FFF;
-  f_->speed_hi = 0;
-  result_ = result;
-  *result_ = DeviationResult{};
+void DeviationSwing::begin_finish(const Lent& l) {
+  l.f->sum_n = l.f->sum_e = 0;
+  l.f->covered = 0;
+  l.f->speed_sum = 0;
+  l.f->speed_lo = 0x7FFF;
+  l.f->speed_hi = 0;
+  *l.result = DeviationResult{};
   stage_ = 0;
   index_ = 0;
   pass_ = 0;
 }
 
-void DeviationSwing::finish_with(DeviationStatus s) {
-  result_->status = s;
+void DeviationSwing::finish_with(const Lent& l, DeviationStatus s) {
+  l.result->status = s;
   stage_ = 0xFF;
 }
 
-void DeviationSwing::add_current(uint8_t k, const FixRecord& r) {
+void DeviationSwing::add_current(const Lent& l, uint8_t k, const FixRecord& r) {
   if (!has_fixes(k)) return;
-  ++f_->covered;
-  f_->sum_n += div_round(r.vn, r.fixes);
-  f_->sum_e += div_round(r.ve, r.fixes);
+  ++l.f->covered;
+  l.f->sum_n += div_round(r.vn, r.fixes);
+  l.f->sum_e += div_round(r.ve, r.fixes);
 }
 
-void DeviationSwing::reduce_sector(uint8_t k, const FixRecord& r) {
+void DeviationSwing::reduce_sector(const Lent& l, uint8_t k, const FixRecord& r) {
   if (!has_fixes(k)) return;
   const int32_t n = r.fixes;
   // The heading of the sector's mean signals, calibrated, level.
-  const Vec2 b = apply_calibration_to_mean(*cal_, r.s1, r.s2, n, 0, 0, 0);
+  const Vec2 b = apply_calibration_to_mean(*l.cal, r.s1, r.s2, n, 0, 0, 0);
   const int32_t heading_mdeg = atan2_mdeg(-b.y, b.x);
   // Through the water: the sum of ground velocities less n currents.
-  const int32_t wn = r.vn - n * result_->current_cm_s[0], we = r.ve - n * result_->current_cm_s[1];
+  const int32_t wn = r.vn - n * l.result->current_cm_s[0], we = r.ve - n * l.result->current_cm_s[1];
   const int32_t course_mdeg = atan2_mdeg(we, wn);
-  const int32_t reference_cdeg = div_round(course_mdeg, 10) - int32_t{variation_tenths_} * 10;
+  const int32_t reference_cdeg = div_round(course_mdeg, 10) - int32_t{l.variation_tenths} * 10;
   const SinCos h = sin_cos_q30(heading_mdeg);
-  Finish::Sector& s = f_->sector[f_->covered++];  // the sectors with fixes, in order
+  Finish::Sector& s = l.f->sector[l.f->covered++];  // the sectors with fixes, in order
   s.cos = to_q14(h.cos_q30);
   s.sin = to_q14(h.sin_q30);
   s.delta = static_cast<int16_t>(diff_cdeg(reference_cdeg, div_round(heading_mdeg, 10)));
   const int16_t speed = static_cast<int16_t>(
       isqrt64(static_cast<uint64_t>(mul_wide(wn, wn) + mul_wide(we, we))) / static_cast<uint32_t>(n));
-  f_->speed_sum += speed;
-  f_->speed_lo = speed < f_->speed_lo ? speed : f_->speed_lo;
-  f_->speed_hi = speed > f_->speed_hi ? speed : f_->speed_hi;
+  l.f->speed_sum += speed;
+  l.f->speed_lo = speed < l.f->speed_lo ? speed : l.f->speed_lo;
+  l.f->speed_hi = speed > l.f->speed_hi ? speed : l.f->speed_hi;
 }
 
-bool DeviationSwing::check_speed() {
-  const int32_t covered = f_->covered;
-  const int32_t mean = covered > 0 ? div_round(f_->speed_sum, covered) : 0;
+bool DeviationSwing::check_speed(const Lent& l) {
+  const int32_t covered = l.f->covered;
+  const int32_t mean = covered > 0 ? div_round(l.f->speed_sum, covered) : 0;
   if (mean < kMinSpeedCmS) {
-    finish_with(DeviationStatus::kSlow);
+    finish_with(l, DeviationStatus::kSlow);
     return false;
   }
-  if ((int32_t{f_->speed_hi} - f_->speed_lo) * 5 > mean) {
-    finish_with(DeviationStatus::kSpeedVar);
+  if ((int32_t{l.f->speed_hi} - l.f->speed_lo) * 5 > mean) {
+    finish_with(l, DeviationStatus::kSpeedVar);
     return false;
   }
   return true;
@@ -152,26 +146,26 @@ void basis(int32_t c, int32_t s, int16_t out[5]) {
 }
 }  // namespace
 
-void DeviationSwing::normal_row(uint8_t i) {
+void DeviationSwing::normal_row(const Lent& l, uint8_t i) {
   // Each sector weighs the same. Entries: 18 products of Q14 values, below
   // 2^33; the right side: 18 products of Q14 and |delta| < 2^15, below 2^34.
   int64_t wide[LinearSystem5::kN + 1] = {};
-  for (uint8_t k = 0; k < f_->covered; ++k) {
-    const Finish::Sector& s = f_->sector[k];
+  for (uint8_t k = 0; k < l.f->covered; ++k) {
+    const Finish::Sector& s = l.f->sector[k];
     int16_t b[5];
     basis(s.cos, s.sin, b);
     // |b| <= 2^14 and |delta| < 2^15: each product fits 32 bits.
     for (uint8_t j = 0; j < 5; ++j) wide[j] += int32_t{b[i]} * b[j];
     wide[5] += int32_t{b[i]} * s.delta;
   }
-  system_->set_row(i, wide);
+  l.system->set_row(i, wide);
 }
 
-void DeviationSwing::rotate_arguments(int32_t by_cdeg) {
+void DeviationSwing::rotate_arguments(const Lent& l, int32_t by_cdeg) {
   const SinCos r = sin_cos_q30(by_cdeg * 10);
   const int32_t rc = to_q14(r.cos_q30), rs = to_q14(r.sin_q30);
-  for (uint8_t k = 0; k < f_->covered; ++k) {
-    Finish::Sector& s = f_->sector[k];
+  for (uint8_t k = 0; k < l.f->covered; ++k) {
+    Finish::Sector& s = l.f->sector[k];
     const int32_t c = s.cos, sn = s.sin;
     s.cos = static_cast<int16_t>(round_shift(c * rc - sn * rs, 14));  // cos(h + A)
     s.sin = static_cast<int16_t>(round_shift(sn * rc + c * rs, 14));  // sin(h + A)
@@ -188,16 +182,16 @@ uint8_t DeviationSwing::next_step_weight() const {
   }
 }
 
-int64_t DeviationSwing::residual_sum_sq(int32_t& covered) const {
+int64_t DeviationSwing::residual_sum_sq(const Lent& l, int32_t& covered) const {
   int64_t sum_sq = 0;
   covered = 0;
-  for (uint8_t k = 0; k < f_->covered; ++k) {
-    const Finish::Sector& s = f_->sector[k];
+  for (uint8_t k = 0; k < l.f->covered; ++k) {
+    const Finish::Sector& s = l.f->sector[k];
     int16_t b[5];
     basis(s.cos, s.sin, b);
     // Five products of |c| <= 9000 and |b| <= 2^14: below 2^31.
     int32_t model = 0;
-    for (uint8_t j = 0; j < 5; ++j) model += int32_t{result_->coefficient_cdeg[j]} * b[j];
+    for (uint8_t j = 0; j < 5; ++j) model += int32_t{l.result->coefficient_cdeg[j]} * b[j];
     const int32_t e = s.delta - round_shift(model, 14);
     sum_sq += mul_wide(e, e);  // |e| < 2^16: 18 of them well inside 64 bits
     ++covered;
@@ -205,75 +199,75 @@ int64_t DeviationSwing::residual_sum_sq(int32_t& covered) const {
   return sum_sq;
 }
 
-bool DeviationSwing::step() {
+bool DeviationSwing::step(const Lent& l) {
   const FixRecord* record = &slot_;
   switch (stage_) {
     case 0:  // coverage, and the current: a record a step
       if (storage_fault_) {
-        finish_with(DeviationStatus::kStorage);
+        finish_with(l, DeviationStatus::kStorage);
         return true;
       }
-      add_current(index_, *record);
+      add_current(l, index_, *record);
       if (++index_ < kSectors) return false;
       if (fixes_ < kSectors) {
-        finish_with(DeviationStatus::kNoFix);
+        finish_with(l, DeviationStatus::kNoFix);
         return true;
       }
       {
-        const uint8_t covered = f_->covered;
-        f_->covered = 0;  // the reduced sectors count again
+        const uint8_t covered = l.f->covered;
+        l.f->covered = 0;  // the reduced sectors count again
         if (covered < kMinSectors) {
-          finish_with(DeviationStatus::kTurn);
+          finish_with(l, DeviationStatus::kTurn);
           return true;
         }
         // Each sector's mean is within kMaxSpeedCmS, and so their mean.
-        result_->current_cm_s[0] =
-            static_cast<int16_t>(clamp32(div_round(f_->sum_n, covered), -kMaxSpeedCmS, kMaxSpeedCmS));
-        result_->current_cm_s[1] =
-            static_cast<int16_t>(clamp32(div_round(f_->sum_e, covered), -kMaxSpeedCmS, kMaxSpeedCmS));
+        l.result->current_cm_s[0] =
+            static_cast<int16_t>(clamp32(div_round(l.f->sum_n, covered), -kMaxSpeedCmS, kMaxSpeedCmS));
+        l.result->current_cm_s[1] =
+            static_cast<int16_t>(clamp32(div_round(l.f->sum_e, covered), -kMaxSpeedCmS, kMaxSpeedCmS));
       }
       stage_ = 1;
       index_ = 0;
       return false;
     case 1:  // one sector a step: heading, course through water, delta
-      reduce_sector(index_, *record);
+      reduce_sector(l, index_, *record);
       if (++index_ == kSectors) stage_ = 2;
       return false;
     case 2:
-      if (!check_speed()) return true;
+      if (!check_speed(l)) return true;
       stage_ = 3;
       index_ = 0;
       return false;
     case 3:  // the normal equations, a row a step
-      normal_row(index_);
+      normal_row(l, index_);
       if (++index_ == LinearSystem5::kN) {
         stage_ = 4;
-        solve_k_ = 0;
-        solve_i_ = 0;
+        l.solve_k = 0;
+        l.solve_i = 0;
       }
       return false;
     case 4:
-      switch (system_->step(solve_k_, solve_i_)) {
+      switch (l.system->step(l.solve_k, l.solve_i)) {
         case LinearSystem5::Progress::kBusy: return false;
-        case LinearSystem5::Progress::kFailed: finish_with(DeviationStatus::kNoFix); return true;
+        case LinearSystem5::Progress::kFailed: finish_with(l, DeviationStatus::kNoFix); return true;
         case LinearSystem5::Progress::kSolved: break;
       }
       if (pass_ == 0) {
         // A first: fit again about heading + A, as the card is indexed.
-        const int32_t a = round_shift(system_->x(0), kSolutionScaleBits);
-        rotate_arguments(a);
+        const int32_t a = round_shift(l.system->x(0), kSolutionScaleBits);
+        rotate_arguments(l, a);
         pass_ = 1;
         stage_ = 3;
         index_ = 0;
         return false;
       }
       for (uint8_t j = 0; j < 5; ++j) {
-        const int32_t c = round_shift(system_->x(j), kSolutionScaleBits);
+        const int32_t c = round_shift(l.system->x(j), kSolutionScaleBits);
         if (c > kMaxCoefficientCdeg || c < -kMaxCoefficientCdeg) {
-          finish_with(DeviationStatus::kLarge);
+          finish_with(l, DeviationStatus::kLarge);
           return true;
         }
-        result_->coefficient_cdeg[j] = static_cast<int16_t>(c);
+        l.result->coefficient_cdeg[j] = static_cast<int16_t>(c);
       }
       stage_ = 5;
       return false;
@@ -284,16 +278,16 @@ bool DeviationSwing::step() {
       // swing leaves little but A: GNSS noise fitted as B..E would add error
       // at every heading, not remove it.
       int32_t covered = 0;
-      const int64_t rss = residual_sum_sq(covered);
+      const int64_t rss = residual_sum_sq(l, covered);
       const int64_t s2 = div_floor64(rss, covered - 5);  // covered >= kMinSectors
       for (uint8_t j = 1; j < 5; ++j) {
-        const int32_t c = result_->coefficient_cdeg[j];
-        if (mul_wide(c * c, covered) < 8 * s2) result_->coefficient_cdeg[j] = 0;
+        const int32_t c = l.result->coefficient_cdeg[j];
+        if (mul_wide(c * c, covered) < 8 * s2) l.result->coefficient_cdeg[j] = 0;
       }
-      const int64_t kept = residual_sum_sq(covered);
+      const int64_t kept = residual_sum_sq(l, covered);
       const uint32_t rms = isqrt64(static_cast<uint64_t>(div_floor64(kept, covered)));
-      result_->rms_cdeg = static_cast<int16_t>(rms > 32767 ? 32767 : rms);
-      finish_with(DeviationStatus::kOk);
+      l.result->rms_cdeg = static_cast<int16_t>(rms > 32767 ? 32767 : rms);
+      finish_with(l, DeviationStatus::kOk);
       return true;
     }
     default:

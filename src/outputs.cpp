@@ -21,6 +21,11 @@ int16_t wrapped_tenths(int32_t tenths) {
   return static_cast<int16_t>(static_cast<uint32_t>(wrap_cdeg(tenths * 10)) / 10u);
 }
 
+// XDR's tilt: cdeg to tenths, held to +/-limit.
+int16_t tenths_within(int32_t cdeg, int16_t limit) {
+  return static_cast<int16_t>(clamp32(div_round(cdeg, 10), -limit, limit));
+}
+
 }  // namespace
 
 void Outputs::configure(const Settings& s, uint32_t line_baud) {
@@ -62,15 +67,7 @@ void Outputs::update_rot(const ChainOutput& out, const Settings& s) {
   rot_tenths_ = rot_valid_ ? static_cast<int16_t>(clamp32(rot, -32767, 32767)) : int16_t{0};
 }
 
-void Outputs::begin_cycle(const ChainOutput& out, const Settings& s,
-                          const Variation::Value& variation, AlarmSet& alarms, const Utc& utc,
-                          uint32_t now_ms) {
-  alarms_ = &alarms;
-  utc_ = &utc;
-  now_ms_ = now_ms;
-  tilt_valid_ = out.tilt_valid;
-  pitch_tenths_ = static_cast<int16_t>(clamp32(div_round(out.pitch_cdeg, 10), -1800, 1800));
-  roll_tenths_ = static_cast<int16_t>(clamp32(div_round(out.roll_cdeg, 10), -1800, 1800));
+void Outputs::begin_cycle(const ChainOutput& out, const Settings& s, const Variation::Value& variation) {
   update_rot(out, s);
   const int16_t sensor = static_cast<int16_t>(cdeg_to_tenths(out.heading_cdeg));
   sensor_ = Tenths{out.heading_valid, sensor};
@@ -105,7 +102,8 @@ void Outputs::begin_cycle(const ChainOutput& out, const Settings& s,
   hdg_sent_ = false;
 }
 
-bool Outputs::next(nmea::SentenceBuilder& b) {
+bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& alarms, const Utc& utc,
+                   uint32_t now_ms) {
   if (cursor_ == kHdg) {
     ++cursor_;
     if (hdg_due_) {
@@ -116,13 +114,12 @@ bool Outputs::next(nmea::SentenceBuilder& b) {
   if (!slot_open_ || alarm_checked_) return false;
   alarm_checked_ = true;  // one sentence in the slot
   Alarm a;
-  if (alarms_ != nullptr && alarms_->due(now_ms_, a)) {
-    const bool active = alarms_->active(a);
-    const bool utc_known = utc_ != nullptr && utc_->known();
-    const uint32_t utc_cs = utc_known ? utc_->at(alarms_->changed_ms(a)) : 0;
-    alarms_->announced(a, now_ms_);
-    return build_alr(b, utc_known, utc_cs, alarm_number(a), active, alarms_->acknowledged(a),
-                     alarm_text(a));
+  if (alarms.due(now_ms, a)) {
+    const bool active = alarms.active(a);
+    const bool utc_known = utc.known();
+    const uint32_t utc_cs = utc_known ? utc.at(alarms.changed_ms(a)) : 0;
+    alarms.announced(a, now_ms);
+    return build_alr(b, utc_known, utc_cs, alarm_number(a), active, alarms.acknowledged(a), alarm_text(a));
   }
   // Of those waiting, the one due again soonest (earliest deadline first:
   // with no more due than slots come, none is still waiting when due
@@ -143,7 +140,7 @@ bool Outputs::next(nmea::SentenceBuilder& b) {
       case kRot:
         return build_rot(b, rot_valid_, rot_tenths_);
       default:
-        return build_xdr(b, tilt_valid_, pitch_tenths_, roll_tenths_);
+        return build_xdr(b, out.tilt_valid, tenths_within(out.pitch_cdeg, 1800), tenths_within(out.roll_cdeg, 1800));
     }
   }
   return false;

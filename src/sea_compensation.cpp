@@ -42,7 +42,8 @@ constexpr uint8_t kSubsteps = 2;                  // L's integration steps a cyc
 
 // Out of line: a hundred products inline would cost the flash more than the calls cost time.
 COMPASS_NOINLINE int32_t mul(int32_t a, int32_t b) { return mul_shift<kQ>(a, b); }
-int32_t clamp_q(int32_t v, int32_t limit) { return clamp32(v, -limit, limit); }
+// Out of line: a dozen of them inline, each with both limits, cost 50 words.
+COMPASS_NOINLINE int32_t clamp_q(int32_t v, int32_t limit) { return clamp32(v, -limit, limit); }
 // a - b + c - d held to +-limit, in 32 bits: each term is under 2^31 - 1
 // in size, and an overflowing partial sum is already past any limit.
 int32_t sum_held(int32_t a, int32_t b, int32_t c, int32_t d, int32_t limit) {
@@ -82,8 +83,6 @@ int32_t metres(int16_t dm) {
   const int32_t m = static_cast<int32_t>(div_floor64(mul_wide(dm < 0 ? -dm : dm, kOne), 10));
   return dm < 0 ? -m : m;
 }
-
-COMPASS_NOINLINE int32_t mul3(int32_t a, int32_t b, int32_t c) { return mul(mul(a, b), c); }
 
 // One first-order stage y += (x - y) / 2^k.
 void stage(int32_t& y, int32_t x, uint8_t k) { y += round_shift(x - y, k); }
@@ -126,17 +125,63 @@ COMPASS_NOINLINE Trig trig_of(int32_t theta, int32_t phi) {
 namespace {
 
 // The body rates from the Euler rates (header), the turn's own
-// acceleration left out (psi'' = 0): rates[0..2] = (p, q, r), rates[3..5]
-// their derivatives.
-inline void body_rates(const Motion& m, const Trig& t, int32_t w[6]) {
-  const int32_t yr = m.d_psi, th = m.d_theta, ph = m.d_phi;
-  w[0] = ph - mul(yr, t.st);
-  w[1] = mul(th, t.cp) + mul3(yr, t.sp, t.ct);
-  w[2] = -mul(th, t.sp) + mul3(yr, t.cp, t.ct);
-  const int32_t yt = mul(yr, th), yp = mul(yr, ph), tp = mul(th, ph);
-  w[3] = m.dd_phi - mul(yt, t.ct);
-  w[4] = mul(m.dd_theta, t.cp) - mul(tp, t.sp) + mul3(yp, t.cp, t.ct) - mul3(yt, t.sp, t.st);
-  w[5] = -mul(m.dd_theta, t.sp) - mul(tp, t.cp) - mul3(yp, t.sp, t.ct) - mul3(yt, t.cp, t.st);
+// acceleration left out (psi'' = 0), as sums of products read from a
+// table (a hundred products written out cost the flash 200 words):
+//   p  = phi' - psi' st                 q = th' cp + psi' sp ct
+//   r  = -th' sp + psi' cp ct
+//   p' = phi'' - (psi' th') ct
+//   q' = th'' cp - (th' phi') sp + (psi' phi') cp ct - (psi' th') sp st
+//   r' = -th'' sp - (th' phi') cp - (psi' phi') sp ct - (psi' th') cp st
+// Operands: the Motion's eight words, then the Trig's four, then the
+// results so far (p q r p' q' r', then psi' th', psi' phi', th' phi').
+// A term adds or takes away a, a b or a b c, each product shifted back
+// as it is taken: mul(mul(a, b), c).
+enum Operand : uint8_t {
+  kDTheta = 2, kDPhi = 3, kDdTheta = 4, kDdPhi = 5, kDPsi = 6,
+  kSt = 8, kCt = 9, kSp = 10, kCp = 11,
+  kRates = 12, kYt = kRates + 6, kYp, kTp, kOperands,
+  kNone = 0xFF
+};
+struct Term {
+  uint8_t out;  // the result's index; kMinus: taken away
+  uint8_t a;
+  uint8_t factor[2];  // b and c, or kNone
+};
+constexpr uint8_t kMinus = 0x80;
+constexpr Term kBodyRateTerms[] = {
+    {0, kDPhi, {kNone, kNone}}, {0 | kMinus, kDPsi, {kSt, kNone}},
+    {1, kDTheta, {kCp, kNone}}, {1, kDPsi, {kSp, kCt}},
+    {2 | kMinus, kDTheta, {kSp, kNone}}, {2, kDPsi, {kCp, kCt}},
+    {6, kDPsi, {kDTheta, kNone}}, {7, kDPsi, {kDPhi, kNone}}, {8, kDTheta, {kDPhi, kNone}},
+    {3, kDdPhi, {kNone, kNone}}, {3 | kMinus, kYt, {kCt, kNone}},
+    {4, kDdTheta, {kCp, kNone}}, {4 | kMinus, kTp, {kSp, kNone}}, {4, kYp, {kCp, kCt}}, {4 | kMinus, kYt, {kSp, kSt}},
+    {5 | kMinus, kDdTheta, {kSp, kNone}}, {5 | kMinus, kTp, {kCp, kNone}}, {5 | kMinus, kYp, {kSp, kCt}},
+    {5 | kMinus, kYt, {kCp, kSt}},
+};
+static_assert(sizeof(Motion) == 8 * sizeof(int32_t) && sizeof(Trig) == 4 * sizeof(int32_t), "words only");
+
+// The operands: the Motion's words, the Trig's, the results so far.
+struct Operands {
+  const int32_t* motion;
+  const int32_t* trig;
+  const int32_t* results;
+  COMPASS_NOINLINE int32_t operator[](uint8_t k) const {
+    return k < kSt ? motion[k] : k < kRates ? trig[k - kSt] : results[k - kRates];
+  }
+};
+
+// w[0..5] = (p, q, r) and their derivatives; w[6..8] the products they share.
+void body_rates(const Motion& m, const Trig& t, int32_t w[9]) {
+  const Operands operand{&m.theta, &t.st, w};
+  for (uint8_t i = 0; i < 9; ++i) w[i] = 0;
+  for (const Term& term : kBodyRateTerms) {
+    int32_t x = operand[term.a];
+    for (const uint8_t f : term.factor) {
+      if (f != kNone) x = mul(x, operand[f]);
+    }
+    int32_t& y = w[term.out & ~kMinus];
+    y = (term.out & kMinus) ? y - x : y + x;
+  }
 }
 
 // w' x r + w x (w x r): the arm's acceleration in the body frame, a
@@ -147,11 +192,11 @@ inline void body_rates(const Motion& m, const Trig& t, int32_t w[6]) {
 }  // namespace
 
 COMPASS_NOINLINE Vec3 arm_acceleration(const Motion& m, const Trig& t, const Arm& arm) {
-  int32_t w[6];
+  int32_t w[9];
   body_rates(m, t, w);
   const int32_t* dw = w + 3;
   const int32_t* r = arm.xyz;
-  int32_t wr[3];
+  int32_t* wr = w + 6;  // w x r, where the shared products were
   Vec3 a;
   static constexpr uint8_t kJ[3] = {1, 2, 0}, kK[3] = {2, 0, 1};
   for (uint8_t i = 0; i < 3; ++i) wr[i] = mul(w[kJ[i]], r[kK[i]]) - mul(w[kK[i]], r[kJ[i]]);
@@ -205,9 +250,8 @@ COMPASS_NOINLINE Correction tilt_of_acceleration(const Motion& m, const Trig& t,
 
 // ---------------------------------------------------------------- the model
 
-void PendulumModel::configure(uint16_t fn_chz, uint16_t zeta_pct, uint16_t period_ms) {
-  identity_ = fn_chz == 0;
-  if (identity_) return;
+PendulumModel::Response PendulumModel::design(uint16_t fn_chz, uint16_t zeta_pct, uint16_t period_ms) {
+  if (fn_chz == 0) return Response{0, 0, 0};
   // Bilinear, prewarped: wp = (2/T) tan(wn T / 2), K = 2/T, both in Q8;
   // a0 = K^2 + 2 zeta wp K + wp^2 (Q16). wn T / 2 in millidegrees:
   // 2 pi fn / 100 x T / 1000 / 2 x 180000 / pi = 1.8 fn_chz T. K is at
@@ -219,9 +263,9 @@ void PendulumModel::configure(uint16_t fn_chz, uint16_t zeta_pct, uint16_t perio
   const int64_t wp2 = mul_wide(wp_q8, wp_q8), k2 = mul_wide(k_q8, k_q8);
   const int64_t cross = div_floor64(mul_wide(2 * int32_t{zeta_pct} * wp_q8, k_q8), 100);
   const int64_t a0 = k2 + cross + wp2;
-  b0_ = static_cast<int32_t>(div_round64(wp2 * (int64_t{1} << 28), a0));
-  a1_ = static_cast<int32_t>(div_round64_signed((2 * wp2 - 2 * k2) * (int64_t{1} << 28), a0));
-  a2_ = static_cast<int32_t>(div_round64((k2 - cross + wp2) * (int64_t{1} << 28), a0));
+  return Response{static_cast<int32_t>(div_round64(wp2 * (int64_t{1} << 28), a0)),
+                  static_cast<int32_t>(div_round64_signed((2 * wp2 - 2 * k2) * (int64_t{1} << 28), a0)),
+                  static_cast<int32_t>(div_round64((k2 - cross + wp2) * (int64_t{1} << 28), a0))};
 }
 
 void PendulumModel::reset(Vec2 x) {
@@ -230,16 +274,16 @@ void PendulumModel::reset(Vec2 x) {
   y_ = Channel{b, b, b * 256, b * 256};
 }
 
-Vec2 PendulumModel::step(Vec2 x) {
-  if (identity_) return x;
-  return Vec2{step(x_, x.x), step(y_, x.y)};
+Vec2 PendulumModel::step(Vec2 x, const Response& r) {
+  if (r.b0 == 0) return x;
+  return Vec2{step(x_, x.x, r), step(y_, x.y, r)};
 }
 
-int32_t PendulumModel::step(Channel& c, int32_t x) const {
+int32_t PendulumModel::step(Channel& c, int32_t x, const Response& r) {
   x = clamp_field(x);
   // y = b0 (x + 2 x1 + x2) - a1 y1 - a2 y2, Q28 coefficients: each product
   // below 2^59.
-  const int64_t acc = mul_wide(b0_, x + 2 * c.x1 + c.x2) * 256 - mul_wide(a1_, c.y1) - mul_wide(a2_, c.y2);
+  const int64_t acc = mul_wide(r.b0, x + 2 * c.x1 + c.x2) * 256 - mul_wide(r.a1, c.y1) - mul_wide(r.a2, c.y2);
   const int32_t y = static_cast<int32_t>(round_shift64<28>(acc));
   c.x2 = c.x1;
   c.x1 = x;
@@ -250,27 +294,25 @@ int32_t PendulumModel::step(Channel& c, int32_t x) const {
 
 // ---------------------------------------------------------- narrow band
 
-void NarrowBand::configure(int32_t w0_max_sq, int32_t h_over_g, uint16_t period_ms, uint8_t phase) {
-  w0_max_sq_ = clamp32(w0_max_sq, kW0SqMin, kW0SqMax);
-  h_over_g_ = h_over_g;
-  phase_ = phase;
-  h_ = static_cast<int32_t>(div_floor64(mul_wide(period_ms, kOne), 1000 * kSubsteps));  // in s
+NarrowBand::Shape NarrowBand::shape(int32_t w0_max_sq, int32_t h_over_g, uint16_t period_ms) {
+  return Shape{clamp32(w0_max_sq, kW0SqMin, kW0SqMax), h_over_g,
+               static_cast<int32_t>(div_floor64(mul_wide(period_ms, kOne), 1000 * kSubsteps))};  // in s
 }
 
-void NarrowBand::reset(int32_t x) {
+void NarrowBand::reset(int32_t x, const Shape& shape, uint8_t phase) {
   mean1_ = mean2_ = x;
   dev_sq1_ = dev_sq2_ = der_sq1_ = der_sq2_ = 0;
   y_ = v_ = 0;
   age_ = 1;
   age_cycles_ = 0;
-  set_w0_sq(kW0SqDefault);
-  countdown_ = phase_;
+  set_w0_sq(kW0SqDefault, shape);
+  countdown_ = phase;
 }
 
-void NarrowBand::set_w0_sq(int32_t w0_sq) {
-  w0_sq_ = clamp32(w0_sq, kW0SqMin, w0_max_sq_);
+void NarrowBand::set_w0_sq(int32_t w0_sq, const Shape& shape) {
+  w0_sq_ = clamp32(w0_sq, kW0SqMin, shape.w0_max_sq);
   // 1 / (1 + k), k = w0^2 h / g, |k| <= 0.7 (configure): 1 + k >= 0.3.
-  newton_gain_ = reciprocal(kOne + mul(w0_sq_, h_over_g_));
+  newton_gain_ = reciprocal(kOne + mul(w0_sq_, shape.h_over_g));
 }
 
 int32_t NarrowBand::rate() const {
@@ -280,7 +322,7 @@ int32_t NarrowBand::rate() const {
 
 int32_t NarrowBand::acceleration(int32_t x) const { return -mul(w0_sq_, x - mean2_); }
 
-void NarrowBand::update(int32_t x) {
+void NarrowBand::update(int32_t x, const Shape& shape) {
   // From a reset the averages widen as samples come, 2, 4, ... 1024
   // cycles: each starts as the mean of what there is, not of one sample.
   if (age_ < kMeanShift && ++age_cycles_ >= (1u << age_)) {
@@ -295,8 +337,8 @@ void NarrowBand::update(int32_t x) {
   // kSubsteps steps (wd h = 0.03 at 50 Hz: its phase at w0 within 0.1 deg).
   for (uint8_t k = 0; k < kSubsteps; ++k) {
     const int32_t acc = mul(kWdSq, dev - y_) - mul(kTwoZdWd, v_);
-    v_ += mul(acc, h_);
-    y_ += mul(v_, h_);
+    v_ += mul(acc, shape.h);
+    y_ += mul(v_, shape.h);
   }
   // <y'^2> / <y^2>, each two stages, in Q30 (|y| < 0.8, |y'| < 1.4).
   const int32_t y = clamp_q(y_, 13421773), v = clamp_q(v_, 23488102);
@@ -316,7 +358,8 @@ void NarrowBand::update(int32_t x) {
     const int64_t w = div_round64(mul_wide(der_sq2_, kOne), dev_sq2_);
     const int32_t slew = w0_sq_ >> kW0SlewShift;
     set_w0_sq(clamp32(static_cast<int32_t>(w > (int64_t{1} << 30) ? (int64_t{1} << 30) : w), w0_sq_ - slew,
-                      w0_sq_ + slew));
+                      w0_sq_ + slew),
+              shape);
   }
 }
 
@@ -324,37 +367,39 @@ void NarrowBand::update(int32_t x) {
 
 void SeaCompensation::configure(const Settings& s) {
   // A new calibration, ALIGN or speed source leaves the motion as it was:
-  // only a change of what the estimate is made of starts it again.
-  const bool same = period_ms_ == s.control_period_ms && fn_chz_ == s.pend_fn_chz &&
-                    zeta_pct_ == s.pend_zeta_pct && arm_dm_[0] == s.arm_dm[0] && arm_dm_[1] == s.arm_dm[1] &&
-                    arm_dm_[2] == s.arm_dm[2] && active_ == (s.mode == HeadingMode::kVector);
-  fn_chz_ = s.pend_fn_chz;
-  zeta_pct_ = s.pend_zeta_pct;
-  for (uint8_t k = 0; k < 3; ++k) arm_dm_[k] = s.arm_dm[k];
+  // only a change of what the estimate is made of starts it again, read
+  // from what the settings make rather than from copies of them (settings
+  // that make the same run the same).
+  const Made before = made_;
+  const bool was_active = active_;
   period_ms_ = s.control_period_ms;
-  model_.configure(s.pend_fn_chz, s.pend_zeta_pct, s.control_period_ms);
+  made_.model = PendulumModel::design(s.pend_fn_chz, s.pend_zeta_pct, s.control_period_ms);
   turn_.set_shift(kTurnShift);
   // ARM in dm: x forward, y starboard, Z a height above the roll axis.
-  arm_ = Arm{metres(s.arm_dm[0]), metres(s.arm_dm[1]), -metres(s.arm_dm[2])};
+  Arm& arm = made_.arm;
+  arm = Arm{metres(s.arm_dm[0]), metres(s.arm_dm[1]), -metres(s.arm_dm[2])};
   // The arm's loop gain (h / g) w0^2 held to 0.7: w0^2 <= 0.7 g / h.
-  const int32_t h = arm_.xyz[2] < 0 ? -arm_.xyz[2] : arm_.xyz[2];
+  const int32_t h = arm.xyz[2] < 0 ? -arm.xyz[2] : arm.xyz[2];
   const int32_t w0_max_sq = h > kOne / 10 ? mul_div(mul(kLoopGainLimit, kG), kOne, h) : kW0SqMax;
   // The slope of the correction in the tilt is w0^2 h / g, h = -z.
-  const int32_t h_over_g = mul_div(-arm_.xyz[2], kOne, kG);
-  pitch_.configure(w0_max_sq, h_over_g, s.control_period_ms, 0);
-  roll_.configure(w0_max_sq, h_over_g, s.control_period_ms, NarrowBand::kW0Every / 2);
+  made_.shape = NarrowBand::shape(w0_max_sq, mul_div(-arm.xyz[2], kOne, kG), s.control_period_ms);
   const SinCos dip = sin_cos_q30(int32_t{s.dip_cdeg} * 10);
   tan_dip_ = mul_div(dip.sin_q30, kOne, dip.cos_q30);  // cos(dip) > 0: |dip| <= 80 deg
   // The matched frame's delay: the model's 2 zeta / wn at low frequency,
   // zeta_pct / (pi fn_chz) s, and the pot's 10 ms, in 2^-8 cycle.
   // 3141593 fn_chz < 2^31 (fn_chz <= 500), and the period at most 1000 ms.
   const int32_t age_q8 = (int32_t{10} << 8) / s.control_period_ms;
-  delay_q8_ = age_q8 + (s.pend_fn_chz == 0
-                            ? 0
-                            : mul_div(s.pend_zeta_pct, 256000000,
-                                      static_cast<int32_t>(div_floor64(
-                                          mul_wide(int32_t{3141593} * s.pend_fn_chz, s.control_period_ms), 1000))));
+  made_.delay_q8 = age_q8 + (s.pend_fn_chz == 0
+                                 ? 0
+                                 : mul_div(s.pend_zeta_pct, 256000000,
+                                           static_cast<int32_t>(div_floor64(
+                                               mul_wide(int32_t{3141593} * s.pend_fn_chz, s.control_period_ms), 1000))));
   active_ = s.mode == HeadingMode::kVector;
+  static_assert(sizeof(Made) % 4 == 0 && sizeof(Made) == 10 * sizeof(int32_t), "words only");
+  const int32_t* was = &before.model.b0;
+  const int32_t* now = &made_.model.b0;
+  bool same = active_ == was_active;
+  for (uint8_t k = 0; k < sizeof(Made) / sizeof(int32_t); ++k) same = same && was[k] == now[k];
   if (!same) reset();
 }
 
@@ -371,14 +416,14 @@ void SeaCompensation::step(Vec2 field, Tilt pendulum, int32_t speed, Output& out
     seeded_ = true;
     previous_field_ = field;
     model_.reset(field);
-    pitch_.reset(pendulum.pitch);
-    roll_.reset(pendulum.roll);
+    pitch_.reset(pendulum.pitch, made_.shape, 0);
+    roll_.reset(pendulum.roll, made_.shape, NarrowBand::kW0Every / 2);
     correction_ = Tilt{0, 0};
   }
   // Half a sample back: the pot's reading is 10 ms old.
   const Vec2 aged{round_shift(field.x + previous_field_.x, 1), round_shift(field.y + previous_field_.y, 1)};
   previous_field_ = field;
-  out.field = model_.step(aged);
+  out.field = model_.step(aged, made_.model);
   // tilt = p - Delta(tilt), solved by one Newton step from the reading less
   // the last correction. Delta's slope in the tilt is, to first order, the
   // arm's h w0^2 / g (the narrow-band acceleration -w0^2 (tilt - mean) at
@@ -396,7 +441,7 @@ void SeaCompensation::step(Vec2 field, Tilt pendulum, int32_t speed, Output& out
                  turn ? speed : 0};
   // The arm's acceleration, then its tilt: one after the other, so that
   // their frames are not on the stack together (the firmware's deepest path).
-  const Vec3 a = arm_acceleration(m, t, arm_);
+  const Vec3 a = arm_acceleration(m, t, made_.arm);
   const Correction c = tilt_of_acceleration(m, t, a);
   out.tilt.pitch = guess.pitch + mul(pitch_.newton_gain(), pendulum.pitch - c.pitch - guess.pitch);
   out.tilt.roll = guess.roll + mul(roll_.newton_gain(), pendulum.roll - c.roll_turn - guess.roll);
@@ -406,8 +451,8 @@ void SeaCompensation::step(Vec2 field, Tilt pendulum, int32_t speed, Output& out
   // Newton step of garbage cannot carry over.
   correction_ = Tilt{clamp_q(pendulum.pitch - out.tilt.pitch, kMaxCorrection),
                      clamp_q(pendulum.roll - out.tilt.roll, kMaxCorrection)};
-  pitch_.update(out.tilt.pitch);
-  roll_.update(out.tilt.roll);
+  pitch_.update(out.tilt.pitch, made_.shape);
+  roll_.update(out.tilt.roll, made_.shape);
 }
 
 void SeaCompensation::update_turn(int32_t heading_cdeg, const Output& out) {

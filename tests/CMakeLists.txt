@@ -102,6 +102,11 @@ add_test(NAME Budget.StackReserve
   COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/bench/dspic_flash_xc16.py --check-stack-reserve
     --work ${CMAKE_BINARY_DIR}/xc16-stack)
 set_tests_properties(Budget.StackReserve PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS xc16)
+# RAM: XC16's static RAM and the deepest of the three stack estimates,
+# within the 1,792 B bound.
+add_test(NAME Budget.Ram COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/budgets.py --check-ram)
+set_tests_properties(Budget.Ram PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED avr_proxy_images SKIP_RETURN_CODE 77
+  LABELS "avr-proxy;xc16")
 add_test(NAME Budget.Cpu COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/budgets.py --check-cpu)
 set_tests_properties(Budget.Cpu PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED avr_proxy_images)
 

@@ -8,6 +8,10 @@
     tools/budgets.py --check-cpu  (ctest Budget.Cpu: fails when a worst
                                    update's estimate passes 25 % of Fcy)
 
+    tools/budgets.py --check-ram  (ctest Budget.Ram: fails when .data + .bss
+                                   from XC16's link and the deepest of the
+                                   three stack estimates pass 1,792 B)
+
 The table holds only figures that a run reproduces exactly. It leads with
 the dsPIC image measured by XC16 v2.10's code generator through llvm-cbe
 (tools/bench/dspic_flash_xc16.py: flash at each licence's optimization,
@@ -237,6 +241,27 @@ def check_cpu():
     return 1 if failed else 0
 
 
+def check_ram():
+    """Budget.Ram: XC16's static RAM (Free) and the deepest stack estimate of
+    three (XC16's frames, clang's call graph, the AVR's painted mark), within
+    RAM_BUDGET_ESTIMATOR. 77 without the toolchain (CI requires it)."""
+    try:
+        free = xc16("free")
+    except NoXc16 as e:
+        print(f"budgets: the RAM bound is XC16's link, and {e}", file=sys.stderr)
+        return SKIP
+    painted = max(proxy_report(name)[0]["stack_bytes"] for name, _ in IMAGES)
+    graph = dspic_stack_estimate()[0]
+    frames = free["stack"]["deepest_bytes"]
+    static, stack = free["ram_static_bytes"], max(painted, graph, frames)
+    total = static + stack
+    ok = total <= RAM_BUDGET_ESTIMATOR
+    print(f"{'ok' if ok else 'FAIL'}: RAM {static:,} static + {stack} stack = {total:,} B (stack estimates: XC16's "
+          f"frames {frames}, clang's call graph {graph}, the AVR's painted mark {painted}); bound "
+          f"{RAM_BUDGET_ESTIMATOR:,} B, goal {RAM_BUDGET:,} B")
+    return 0 if ok else 1
+
+
 STACK_CMAKE = os.path.join(ROOT, "cmake", "dspic_stack.cmake")
 STACK_RESERVE = None
 
@@ -266,6 +291,8 @@ def write_or_check_reserve(check):
 def main():
     if "--check-cpu" in sys.argv:
         return check_cpu()
+    if "--check-ram" in sys.argv:
+        return check_ram()
     try:
         text = table()
     except NoXc16 as e:

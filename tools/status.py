@@ -38,8 +38,10 @@ def table(doc):
     words = figure(flash[1], r"([\d,]+) words \(([\d.]+) %", "flash").groups()
     ram = row(budgets, "| dsPIC30F4012 RAM: .data + .bss from XC16's link", "RAM")
     ram_m = figure(ram[1], r"([\d,]+) \+ ([\d,]+) = ([\d,]+) B", "RAM").groups()
-    ram_bound = figure(ram[2], r"([\d,]+) B", "RAM bound").group(1)
-    ram_ok = "over the" not in ram[1]
+    ram_bound, ram_goal = figure(ram[2], r"([\d,]+) B \(goal ([\d,]+) B\)", "RAM bound").groups()
+    number = lambda text: int(text.replace(",", ""))  # noqa: E731
+    ram_ok = number(ram_m[2]) <= number(ram_bound)
+    ram_goal_met = number(ram_m[2]) <= number(ram_goal)
     cpu = [float(m.group(1)) for m in re.finditer(r"([\d.]+) % of Fcy at 50 Hz", budgets)]
     if not cpu:
         raise SystemExit("status: no CPU figure in Budgets")
@@ -71,7 +73,8 @@ def table(doc):
         ("RAM: does it fit?",
          f"{'✓' if ram_ok else '✗'} {ram_m[2]} of the part's 2,048 B ({ram_m[0]} static, XC16's link, + {ram_m[1]} "
          f"stack, the deepest of three estimates): {'within' if ram_ok else 'over'} the project's {ram_bound} B "
-         f"bound, which keeps a margin for the stack"),
+         f"bound, which keeps a margin for the stack"
+         + ("" if ram_goal_met else f"; ✗ over the goal of {ram_goal} B")),
         ("CPU",
          f"{max(cpu):.1f} % of the dsPIC's cycles at the worst update: an estimate from the AVR's count ÷ 3"),
         ("Built by MPLAB XC-DSC, flashed, run on a dsPIC30F4012",

@@ -106,7 +106,7 @@ COMPASS_NOINLINE void run_stream() {
   bool finishing = false;
   while (firmware.next_cycle_ms() < proxy::stream::kSpanMs) {
     const uint32_t cycles_before = firmware.counters().cycles;
-    const uint16_t steps_before = firmware.finish_steps();
+    const bool stepped_before = firmware.finish_stepped();
     const uint32_t t0 = proxy::CycleCounter::now();
     firmware.poll();
     const uint32_t dt = proxy::CycleCounter::now() - t0;
@@ -114,7 +114,7 @@ COMPASS_NOINLINE void run_stream() {
       ++stats.updates;
       stats.total += dt;
       if (dt > stats.worst) stats.worst = dt;
-    } else if (firmware.finish_steps() != steps_before) {  // a pass that ran a step of the finish
+    } else if (!stepped_before && firmware.finish_stepped()) {  // a pass that ran a step of the finish
       ++stats.calibration_steps;
       stats.calibration_cycles += dt;
       if (dt > stats.calibration_step_worst) stats.calibration_step_worst = dt;

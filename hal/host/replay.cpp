@@ -152,7 +152,7 @@ ReplayResult replay(RowSource& rows, const compass::Settings& settings, const Re
   // Every cycle due before the stream's last row (which holds for no time)
   // runs, and no other. The AVR proxy stops by the same rule.
   while (player.has_row_after(uint64_t{t0} + clock_offset_ms + target::next_cycle_ms())) {
-    const uint32_t before = target::hdg_count();
+    const uint16_t cycles_before = target::counters().cycles;
     target::loop_once();
     if (mcu.reset_requested()) {
       // RESET: the part restarts; the world, the line and the EEPROM go on.
@@ -174,7 +174,8 @@ ReplayResult replay(RowSource& rows, const compass::Settings& settings, const Re
       result.calibration = target::calibration_result();
       result.calibrated = true;
     }
-    if (target::hdg_count() != before) {
+    // A cycle ran in this pass and built HDG (sent or dropped): a trace row.
+    if (target::counters().cycles != cycles_before && target::outputs().hdg_sent()) {
       const compass::ChainOutput& o = target::output();
       const compass::Outputs& out = target::outputs();
       const StreamRow& truth = player.at_cycle(mcu.now());

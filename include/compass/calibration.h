@@ -53,9 +53,9 @@ struct CalibrationQuality {
 
 struct CalibrationResult {
   CalibrationVerdict verdict;
+  bool deviation_fitted;     // GNSS fixes arrived: `deviation` holds their outcome
   CalibrationQuality quality;
   SensorCalibration fitted;  // what the fit gave, refused or not, for inspection
-  bool deviation_fitted;     // GNSS fixes arrived: `deviation` holds their outcome
   DeviationResult deviation;
   // kOk: the one found; else kUncalibrated.
   SensorCalibration calibration() const {
@@ -143,14 +143,18 @@ class CalibrationSession {
   // One sector's squared radial misfit, per mille squared (-1: empty).
   int64_t sector_misfit(uint8_t s, const SensorCalibration& cal) const;
   void done(CalibrationVerdict v);
+  DeviationSwing::Lent lent() {
+    return DeviationSwing::Lent{&result_.fitted,    &fit_.system,      &shared_.deviation, &result_.deviation,
+                                variation_tenths_, solve_k_, solve_i_};
+  }
 
   State state_ = State::kIdle;
-  uint16_t n_ = 0;
   // Samples are kept as u = (raw - first) >> shift_, |u| < 2^11: relative to
   // the first sample, so the sums depend on the ellipse's size, not on the
   // offset, and with a shift that grows as larger samples arrive.
-  int16_t first1_ = 0, first2_ = 0;
   uint8_t shift_ = 0;
+  uint16_t n_ = 0;
+  int16_t first1_ = 0, first2_ = 0;
   // The conic's moment sums while collecting; from the finish's normal
   // equations on, the linear system built from them, in the same memory.
   union FitMemory {

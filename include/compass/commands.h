@@ -53,7 +53,7 @@ struct CommandContext {
   uint8_t active_alarms;   // bit i: Alarm i is active (GET,ALARMS)
   uint32_t now_ms;
   uint32_t line_start_ms;  // when the line's '$' arrived
-  uint32_t line_baud;      // the line as it is open (BAUD applies at the next start)
+  uint16_t line_baud;      // the line as it is open (BAUD applies at the next start): 4800 or 38400
   ShipSentenceResult ship;  // out: what another talker's sentence gave
 };
 

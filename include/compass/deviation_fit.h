@@ -125,16 +125,24 @@ class DeviationSwing {
     return true;
   }
 
-  // The finish, a bounded step at a time: begin (with the new
-  // calibration, the solver to use, the memory lent and where the outcome
-  // goes), then step() until it returns true. Before
+  // The finish, a bounded step at a time: begin, then step() until it
+  // returns true, each with what the session lends it (the new
+  // calibration, the solver, the memory and where the outcome goes). Before
   // each step, the record it reads: -2 while the record in use waits to be
   // written (the step waits), -1 none or an empty one, else the sector to
   // load.
-  void begin_finish(const SensorCalibration* cal, int16_t variation_tenths, LinearSystem5* system, Finish* memory,
-                    DeviationResult* result);
+  struct Lent {
+    const SensorCalibration* cal;
+    LinearSystem5* system;
+    Finish* f;
+    DeviationResult* result;
+    int16_t variation_tenths;
+    uint8_t& solve_k;  // the solver's place, the session's own (its fit is done)
+    uint8_t& solve_i;
+  };
+  void begin_finish(const Lent& l);
   int8_t record_to_load();
-  bool step();
+  bool step(const Lent& l);
   uint8_t next_step_weight() const;  // as CalibrationSession's
 
  private:
@@ -142,13 +150,13 @@ class DeviationSwing {
     return static_cast<uint16_t>(kFixRecordBase + uint16_t{k} * kFixRecordWords);
   }
   bool has_fixes(uint8_t k) const { return fixed_.has(k); }
-  void add_current(uint8_t k, const FixRecord& r);
-  void reduce_sector(uint8_t k, const FixRecord& r);
-  bool check_speed();
-  void normal_row(uint8_t i);
-  void rotate_arguments(int32_t by_cdeg);
-  void finish_with(DeviationStatus s);
-  int64_t residual_sum_sq(int32_t& covered) const;  // cdeg^2, over the sectors with fixes
+  void add_current(const Lent& l, uint8_t k, const FixRecord& r);
+  void reduce_sector(const Lent& l, uint8_t k, const FixRecord& r);
+  bool check_speed(const Lent& l);
+  void normal_row(const Lent& l, uint8_t i);
+  void rotate_arguments(const Lent& l, int32_t by_cdeg);
+  void finish_with(const Lent& l, DeviationStatus s);
+  int64_t residual_sum_sq(const Lent& l, int32_t& covered) const;  // cdeg^2, over the sectors with fixes
 
   uint16_t fixes_ = 0;
   SectorSet fixed_{};  // the sectors with fixes
@@ -159,12 +167,7 @@ class DeviationSwing {
   uint8_t unwritten_ = 0;
   bool storage_fault_ = false;
   // The finish.
-  const SensorCalibration* cal_ = nullptr;
-  LinearSystem5* system_ = nullptr;
-  Finish* f_ = nullptr;
-  DeviationResult* result_ = nullptr;
-  int16_t variation_tenths_ = 0;
-  uint8_t stage_ = 0, index_ = 0, pass_ = 0, solve_k_ = 0, solve_i_ = 0;
+  uint8_t stage_ = 0, index_ = 0, pass_ = 0;
 };
 
 }  // namespace compass

@@ -53,30 +53,23 @@ struct FirmwareState {
     uint16_t tilt_max_cdeg = 0;   // the largest |pitch| or |roll| in it
   };
 
-  // A swing's level sample, taken in the cycle and added to the fit's sums
-  // in the next background pass: the sums' 64-bit work stays out of the
-  // cycle's time.
-  struct PendingSample {
-    bool due = false;
-    int16_t sensor1 = 0, sensor2 = 0;
-    uint16_t bearing_tenths = 0;
-  };
 
   uint32_t next_cycle_ms_ = 0;
   uint32_t last_cycle_ms_ = 0;
-  uint32_t hdg_count_ = 0;
   // The board opens the line at the settings' BAUD at a start (restart);
   // a SET,BAUD waits for the next.
-  uint32_t line_baud_ = 0;
+  uint16_t line_baud_ = 0;  // 4800 or 38400 (validate)
   FirmwareCounters counters_{};
   port::FrontendReading last_front_{};
   Progress progress_{};
-  PendingSample sample_{};
-  uint16_t finish_steps_ = 0;
   port::I2cError last_error_ = port::I2cError::kNone;
   port::ResetCause reset_cause_ = port::ResetCause::kPowerOn;
   PendingFinish pending_finish_ = PendingFinish::kNone;
   uint8_t cycles_to_calibration_sample_ = 0;
+  // A swing's level sample is last_front_, taken in the cycle and added
+  // to the fit's sums in the next background pass (the sums' 64-bit work
+  // stays out of the cycle's time), or before a cycle's reading replaces it.
+  bool sample_due_ = false;
   bool finish_stepped_ = false;  // a finish step ran since the last cycle
   bool settings_defaulted_ = false;
   bool reply_waiting_ = false;  // a received line waits for the transmitter's room
@@ -120,7 +113,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   void restart(const Settings& settings, port::ResetCause cause = port::ResetCause::kPowerOn) {
     if (&settings != &settings_) settings_ = settings;
     clear_state(static_cast<FirmwareState&>(*this));
-    line_baud_ = settings_.baud;
+    line_baud_ = static_cast<uint16_t>(settings_.baud);
     reset_cause_ = cause;
     announce_reset_ = port::announced(cause);
     chain_.configure(settings_);
@@ -170,25 +163,26 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // success take the new sensor calibration into the settings.
   static constexpr uint8_t kCalibrationEvery = 10;
   void start_calibration() {
-    sample_.due = false;
+    sample_due_ = false;
     calibration_.start();
     cycles_to_calibration_sample_ = 0;
     progress_ = Progress{};
   }
   void abort_calibration() {
-    sample_.due = false;
+    sample_due_ = false;
     calibration_.abort();
   }
   bool calibrating() const { return calibration_.active() || calibration_.finishing(); }
   void request_finish(CalibrationMethod method) {
     if (!calibration_.active()) return;
-    if (sample_.due) take_sample();  // the swing's last sample belongs to it
+    if (sample_due_) take_sample();  // the swing's last sample belongs to it
     calibration_.begin_finish(method, variation_in_use(last_cycle_ms_));
     pending_finish_ = PendingFinish::kRunning;
   }
   bool finish_pending() const { return pending_finish_ != PendingFinish::kNone; }
-  // Steps run by finishes so far (the budgets time them one by one).
-  uint16_t finish_steps() const { return finish_steps_; }
+  // A finish step ran since the last cycle: a pass that sets it ran one
+  // (the budgets time those passes).
+  bool finish_stepped() const { return finish_stepped_; }
   const CalibrationResult& calibration_result() const { return calibration_.result(); }
   CalibrationResult finish_calibration(CalibrationMethod method) {
     request_finish(method);
@@ -206,8 +200,6 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // When the next cycle is due (0 before the first poll).
   uint32_t next_cycle_ms() const { return next_cycle_ms_; }
   const FirmwareCounters& counters() const { return counters_; }
-  // HDG sentences built so far, sent or dropped: the trace keys on this.
-  uint32_t hdg_count() const { return hdg_count_; }
   const port::I2cError& last_frontend_error() const { return last_error_; }
 
  private:
@@ -239,7 +231,10 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     const bool pend_ok = pend_fresh && !AlarmMonitor::at_rail(pend.x_sum, pend.y_sum);
 
     const bool front_ok = last_error_ == port::I2cError::kNone;
-    if (front_ok) last_front_ = front;
+    if (front_ok) {
+      if (sample_due_) take_sample();  // no background pass came between: none is lost
+      last_front_ = front;
+    }
     const ShipSpeed::Value speed = speed_.at(now, uint32_t{settings_.speed_lapse_s} * 1000u);
     const ChainInput in{now,           front_ok,      front.bearing_tenths, front.sensor1,
                         front.sensor2, pend_ok,       pend.x_sum,           pend.y_sum,
@@ -250,8 +245,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       protection_.restart(now);
       if (front_ok && ++cycles_to_calibration_sample_ >= kCalibrationEvery) {
         cycles_to_calibration_sample_ = 0;
-        if (sample_.due) take_sample();  // no background pass came between: none is lost
-        sample_ = PendingSample{true, front.sensor1, front.sensor2, front.bearing_tenths};
+        sample_due_ = true;
       }
       if (front_ok && !progress_.seeded) {
         progress_.seeded = true;
@@ -277,8 +271,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     outputs_.begin_cycle(out, settings_,
                          variation_.at(now, uint32_t{settings_.rmc_lapse_s} * 1000u,
                                        settings_.manual_variation_set,
-                                       settings_.manual_variation_tenths),
-                         alarms_, utc_, now);
+                                       settings_.manual_variation_tenths));
     // A line kept waiting kHoldAfterCycles for the transmitter's room: the
     // cycles carry HDG alone until it is read (background).
     reply_wait_cycles_ = reply_waiting_ ? static_cast<uint8_t>(reply_wait_cycles_ + (reply_wait_cycles_ < 0xFF)) : 0;
@@ -290,8 +283,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       announce_reset(builder);
     }
     if (calibration_.active() && ++progress_.cycles >= kProgressEveryCycles) report_progress(builder);
-    while (outputs_.next(builder)) queue(builder);
-    if (outputs_.hdg_sent()) ++hdg_count_;
+    while (outputs_.next(builder, out, alarms_, utc_, now)) queue(builder);
   }
 
   // Between control cycles, one bounded piece of work: a swing's sample, a step of a
@@ -301,7 +293,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // own frame, so that no step's stack carries another's.
   void background(uint32_t now) {
     reply_waiting_ = false;  // each pass finds it anew: a finish or a save is not the transmitter
-    if (sample_.due) {
+    if (sample_due_) {
       take_sample();
     } else if (pending_finish_ != PendingFinish::kNone) {
       if (!finish_stepped_) {
@@ -336,8 +328,8 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   COMPASS_NOINLINE void swing_write_step() { (void)calibration_.write_back(Storage{}); }
 
   COMPASS_NOINLINE void take_sample() {
-    sample_.due = false;
-    calibration_.add(sample_.sensor1, sample_.sensor2, sample_.bearing_tenths);
+    sample_due_ = false;
+    calibration_.add(last_front_.sensor1, last_front_.sensor2, last_front_.bearing_tenths);
   }
 
   static constexpr uint16_t kProgressEveryCycles = 250;  // 5 s at 20 ms
@@ -349,7 +341,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     const int32_t rate_tenths = div_round(turned, 50);  // cdeg in 5 s to tenths of a deg/s
     const int32_t speed = rate_tenths < 0 ? -rate_tenths : rate_tenths;
     const char* hint = speed > 100 ? "TOOFAST" : (speed < 10 ? "TOOSLOW" : (progress_.tilt_max_cdeg > 500 ? "TILTED" : "OK"));
-    const uint8_t sectors = sample_.due ? calibration_.sectors_covered_with(sample_.bearing_tenths)
+    const uint8_t sectors = sample_due_ ? calibration_.sectors_covered_with(last_front_.bearing_tenths)
                                         : calibration_.sectors_covered();
     calibration_progress_reply(b, sectors, rate_tenths, hint);
     queue(b);
@@ -374,7 +366,6 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       const uint8_t w = calibration_.next_step_weight();
       if (w > budget && budget != kFinishBudget) return;
       budget = static_cast<uint8_t>(w > budget ? 0 : budget - w);
-      ++finish_steps_;
       if (calibration_.step(Storage{})) break;
     }
     pending_finish_ = PendingFinish::kNone;

@@ -24,18 +24,19 @@ struct ChainInput {
   uint16_t speed_cm_s;      // through the water, for a turn's acceleration; 0: not known
 };
 
+// The three validity flags together, after the words: no padding between.
 struct ChainOutput {
-  bool heading_valid;
   int32_t heading_cdeg;  // [0, 36000) when valid
-  bool tilt_valid;
   int32_t pitch_cdeg;  // bow up positive; vector mode: compensated (sea_compensation.h)
   int32_t roll_cdeg;   // starboard down positive
   int32_t pot_x_q4;    // filtered readings, for the trace and calibration
   int32_t pot_y_q4;
   int32_t unfiltered_cdeg;  // vector mode: the compensated heading before tracking
   int32_t field_permille;   // vector mode, calibrated: horizontal field / calibrated, x1000
-  bool rate_valid;          // vector mode: the tracker's rate of turn ...
-  int32_t rate_scaled;      // ... in 2^-12 cdeg a cycle (heading_tracker.h)
+  int32_t rate_scaled;      // vector mode, rate_valid: the tracker's rate of turn in 2^-12 cdeg a cycle (heading_tracker.h)
+  bool heading_valid;
+  bool tilt_valid;
+  bool rate_valid;
 };
 
 class HeadingChain {

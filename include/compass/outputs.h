@@ -25,13 +25,14 @@ class Outputs {
   void configure(const Settings& s, uint32_t line_baud);
 
   // Once per control cycle, with the chain's output and the variation now.
-  void begin_cycle(const ChainOutput& out, const Settings& s, const Variation::Value& variation,
-                   AlarmSet& alarms, const Utc& utc, uint32_t now_ms);
+  void begin_cycle(const ChainOutput& out, const Settings& s, const Variation::Value& variation);
   // This cycle carries HDG alone: its slot's sentence waits for a later
   // one (a command's reply needs the transmitter's room).
   void hold_slot() { slot_open_ = false; }
-  // Builds the next sentence due in this cycle; false when none is left.
-  bool next(nmea::SentenceBuilder& b);
+  // Builds the next sentence due in this cycle, of the chain's output
+  // that began it, an alarm's ALR first (dated by `utc` when it is
+  // known); false when none is left.
+  bool next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& alarms, const Utc& utc, uint32_t now_ms);
 
   // The values of the cycle, for the trace and the tests.
   const Tenths& sensor() const { return sensor_; }
@@ -48,29 +49,25 @@ class Outputs {
   void update_rot(const ChainOutput& out, const Settings& s);
 
   uint16_t countdown_[kKinds] = {};
+  uint16_t cycles_since_hdg_ = 0;
   bool hdg_due_ = false;   // HDG goes out this cycle
   uint8_t pending_ = 0;    // bit k: kind k was due and waits for its slot
   uint8_t cursor_ = 0;
   bool slot_open_ = false;     // this cycle may carry one sentence besides HDG
   bool every_cycle_slot_ = false;  // slots_every_cycle(line_baud)
-  uint16_t cycles_since_hdg_ = 0;
   bool alarm_checked_ = false;
   bool hdg_sent_ = false;
-  AlarmSet* alarms_ = nullptr;
-  const Utc* utc_ = nullptr;
-  uint32_t now_ms_ = 0;
+  // ROT's flags, with the others: no padding between.
+  bool rot_seeded_ = false;
+  uint8_t valid_run_ = 0;
+  bool rot_valid_ = false;
   Tenths sensor_{}, deviation_{}, variation_{}, magnetic_{}, true_{};
-  bool tilt_valid_ = false;
-  int16_t pitch_tenths_ = 0, roll_tenths_ = 0;  // within +/-1800
   // ROT: the per-cycle change of the heading, damped by a first-order
   // filter of time constant ROTDAMP: y += a (x - y), a = T / (tau + T) in
   // Q16, the rate kept in 2^-12 centidegrees a cycle.
   int32_t rot_state_ = 0;
   int32_t rot_alpha_q16_ = 0;
-  bool rot_seeded_ = false;
   int32_t previous_cdeg_ = 0;
-  uint8_t valid_run_ = 0;
-  bool rot_valid_ = false;
   int16_t rot_tenths_ = 0;  // held within +/-3276.7 deg/min
 };
 

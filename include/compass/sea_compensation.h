@@ -121,23 +121,25 @@ Correction tilt_of_acceleration(const Motion& m, const Trig& t, const Vec3& a);
 
 // The second-order low-pass that is the pendulum's model, as a biquad
 // (bilinear, prewarped to wn), run on the field's two components with one
-// set of coefficients.
+// response.
 class PendulumModel {
  public:
-  void configure(uint16_t fn_chz, uint16_t zeta_pct, uint16_t period_ms);
-  bool identity() const { return identity_; }
+  // Q28; b1 = 2 b0 and b2 = b0 for a low-pass. b0 = 0: the identity (FN 0,
+  // a tilt sensor without lag); a real low-pass has b0 > 0.
+  struct Response {
+    int32_t b0, a1, a2;
+  };
+  static Response design(uint16_t fn_chz, uint16_t zeta_pct, uint16_t period_ms);
   void reset(Vec2 x);
-  Vec2 step(Vec2 x);
+  Vec2 step(Vec2 x, const Response& r);
 
  private:
   struct Channel {
     int32_t x1, x2;  // the last inputs
     int32_t y1, y2;  // the last outputs, with 8 more fraction bits
   };
-  int32_t step(Channel& c, int32_t x) const;
+  static int32_t step(Channel& c, int32_t x, const Response& r);
 
-  bool identity_ = false;  // configure
-  int32_t b0_ = 0, a1_ = 0, a2_ = 0;  // Q28; b1 = 2 b0 and b2 = b0 for a low-pass
   Channel x_{}, y_{};
 };
 
@@ -146,32 +148,37 @@ class PendulumModel {
 class NarrowBand {
  public:
   static constexpr uint8_t kW0Every = 16;  // cycles between updates of w0
-  // w0 at most sqrt(w0_max_sq); h_over_g the arm's height over g, for the
-  // Newton step's slope; phase staggers the axes' w0 updates.
-  void configure(int32_t w0_max_sq, int32_t h_over_g, uint16_t period_ms, uint8_t phase);
-  COMPASS_NOINLINE void reset(int32_t x);
+  // What both axes share, from the settings: w0 at most sqrt(w0_max_sq);
+  // h_over_g the arm's height over g, for the Newton step's slope; L's
+  // substep from the control period.
+  struct Shape {
+    int32_t w0_max_sq;  // Q24 (rad/s)^2
+    int32_t h_over_g;   // Q24 s^2
+    int32_t h;          // Q24 s
+  };
+  static Shape shape(int32_t w0_max_sq, int32_t h_over_g, uint16_t period_ms);
+  // phase staggers the axes' w0 updates.
+  COMPASS_NOINLINE void reset(int32_t x, const Shape& shape, uint8_t phase);
   // The rate and acceleration at tilt x, from the state after the last update.
   int32_t rate() const;
   COMPASS_NOINLINE int32_t acceleration(int32_t x) const;
-  void update(int32_t x);
+  void update(int32_t x, const Shape& shape);
   int32_t w0_sq() const { return w0_sq_; }
   int32_t mean() const { return mean2_; }
   int32_t newton_gain() const { return newton_gain_; }  // 1 / (1 + w0^2 h / g), Q24
 
  private:
-  void set_w0_sq(int32_t w0_sq);
+  void set_w0_sq(int32_t w0_sq, const Shape& shape);
 
-  int32_t w0_sq_ = 0, w0_max_sq_ = 0;  // Q24 (rad/s)^2
-  int32_t h_over_g_ = 0;               // Q24 s^2
-  int32_t newton_gain_ = 0;            // Q24 (reset)
-  uint8_t countdown_ = 0, phase_ = 0;
+  int32_t w0_sq_ = 0;          // Q24 (rad/s)^2
+  int32_t newton_gain_ = 0;    // Q24 (reset)
+  uint8_t countdown_ = 0;
   uint8_t age_ = 0;            // the averages' shift, growing to kMeanShift after a reset
   uint16_t age_cycles_ = 0;
   int32_t mean1_ = 0, mean2_ = 0;      // Q24, two stages
   int32_t dev_sq1_ = 0, dev_sq2_ = 0;  // Q30, two stages
   int32_t der_sq1_ = 0, der_sq2_ = 0;  // Q30, two stages
   int32_t y_ = 0, v_ = 0;              // L's output (about the mean) and derivative, Q24
-  int32_t h_ = 0;                      // L's substep, Q24 s
 };
 
 class SeaCompensation {
@@ -193,21 +200,26 @@ class SeaCompensation {
   // feeds the turn's rate tracker. heading in cdeg.
   void update_turn(int32_t heading_cdeg, const Output& out);
   // Cycles to predict the matched frame's heading forward, 2^-8 cycle.
-  int32_t delay_cycles_q8() const { return delay_q8_; }
+  int32_t delay_cycles_q8() const { return made_.delay_q8; }
   int32_t turn_rate() const { return turn_rate_; }  // rad/s, Q24
   bool active() const { return active_; }
 
  private:
   bool active_ = false;  // vector mode with a pendulum model or an arm
+  bool seeded_ = false;
+  // What the settings make of which the estimate is made: a change of it
+  // starts the estimate again (configure). Words only, no padding, so that
+  // it compares as words.
+  struct Made {
+    PendulumModel::Response model;
+    NarrowBand::Shape shape;
+    Arm arm;
+    int32_t delay_q8;  // the matched frame's delay, 2^-8 cycle
+  } made_{};
   PendulumModel model_;
   NarrowBand pitch_, roll_;
-  Arm arm_{};
   int32_t tan_dip_ = 0;  // Q24
-  int32_t delay_q8_ = 0;
-  uint16_t period_ms_ = 0;  // 0: never configured
-  uint16_t fn_chz_ = 0, zeta_pct_ = 0;
-  int16_t arm_dm_[3] = {0, 0, 0};
-  bool seeded_ = false;
+  uint16_t period_ms_ = 0;
   Vec2 previous_field_{};
   Tilt correction_{};  // the last cycle's p - tilt
   // The turn's rate tracker, on the heading without the turn's terms.

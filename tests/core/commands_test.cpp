@@ -33,7 +33,7 @@ Outcome run(const std::string& line, Settings& s, Variation& v, uint32_t now = 0
   Protection protection;
   protection.unlock(now);
   CommandContext c{s, v, speed, utc, protection, false, port::ResetCause::kPowerOn, 0, now, now,
-                   line_baud != 0 ? line_baud : s.baud, {}};
+                   static_cast<uint16_t>(line_baud != 0 ? line_baud : s.baud), {}};
   const CommandAction a = handle_line(line.data(), static_cast<uint8_t>(line.size()), c, r);
   return Outcome{a, std::string(r.data(), r.size())};
 }
@@ -241,7 +241,7 @@ std::string reply_on_a_unit(const std::string& body, port::ResetCause cause, uin
   ShipSpeed speed;
   Utc utc;
   Protection protection;
-  CommandContext c{s, v, speed, utc, protection, false, cause, active_alarms, 0, 0, s.baud, {}};
+  CommandContext c{s, v, speed, utc, protection, false, cause, active_alarms, 0, 0, static_cast<uint16_t>(s.baud), {}};
   nmea::SentenceBuilder r;
   const std::string line = with_checksum(body);
   handle_line(line.data(), static_cast<uint8_t>(line.size()), c, r);
@@ -307,7 +307,7 @@ TEST(Commands, GetAllIsEachSavedSettingsOwnGetThenOk) {
   ShipSpeed speed;
   Utc utc;
   Protection protection;
-  CommandContext c{s, v, speed, utc, protection, false, port::ResetCause::kPowerOn, 0, 0, 0, s.baud, {}};
+  CommandContext c{s, v, speed, utc, protection, false, port::ResetCause::kPowerOn, 0, 0, 0, static_cast<uint16_t>(s.baud), {}};
   EXPECT_EQ(run(with_checksum("PKMZC,GET,ALL"), s, v).action, CommandAction::kGetAll);
   EXPECT_EQ(fields(run(with_checksum("PKMZC,GET,ALL,X"), s, v).reply), (Fields{"ERR", "FIELDS", "TOOMANY"}));
   std::vector<Fields> lines;

@@ -122,12 +122,12 @@ std::map<std::string, int> sent_in(const Settings& s, int cycles, std::vector<st
   out.heading_valid = out.tilt_valid = true;
   std::map<std::string, int> n;
   for (int i = 0; i < cycles; ++i) {
-    o.begin_cycle(out, s, Variation::Value{false, false, 0, Variation::Source::kNone}, alarms, Utc{},
-                  static_cast<uint32_t>(s.control_period_ms) * i);
+    o.begin_cycle(out, s, Variation::Value{false, false, 0, Variation::Source::kNone});
+    const uint32_t now = static_cast<uint32_t>(s.control_period_ms) * i;
     if (i >= held_from && i < held_to) o.hold_slot();
     nmea::SentenceBuilder b;
     std::string cycle;
-    while (o.next(b)) {
+    while (o.next(b, out, alarms, Utc{}, now)) {
       const std::string address = one(b).address;
       ++n[address];
       cycle += address.substr(2) + " ";
@@ -241,9 +241,9 @@ TEST(Rot, IsTheRateOfTurnThroughNorthUnfooledByTheWrap) {
   for (int i = 0; i < 400; ++i) {
     // 20 deg/s at 50 Hz: 40 centidegrees a cycle, through north at i = 125.
     out.heading_cdeg = (31000 + 40 * i) % 36000;
-    o.begin_cycle(out, s, Variation::Value{false, false, 0, Variation::Source::kNone}, alarms, Utc{}, 20u * i);
+    o.begin_cycle(out, s, Variation::Value{false, false, 0, Variation::Source::kNone});
     nmea::SentenceBuilder b;
-    while (o.next(b)) {
+    while (o.next(b, out, alarms, Utc{}, 20u * i)) {
     }
     if (i > 20) {
       ASSERT_TRUE(o.rot_valid());
@@ -254,7 +254,7 @@ TEST(Rot, IsTheRateOfTurnThroughNorthUnfooledByTheWrap) {
   // Turning to port the other way round north: negative.
   for (int i = 0; i < 100; ++i) {
     out.heading_cdeg = (36000 + 500 - 40 * i) % 36000;
-    o.begin_cycle(out, s, Variation::Value{false, false, 0, Variation::Source::kNone}, alarms, Utc{}, 20u * (400 + i));
+    o.begin_cycle(out, s, Variation::Value{false, false, 0, Variation::Source::kNone});
   }
   EXPECT_NEAR(o.rot_tenths_per_minute(), -12000, 1);
 }

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "compass/settings.h"
 
@@ -151,7 +152,7 @@ TEST(SeaCompensation, PendulumModelHasTheSecondOrderResponseAtRollFrequencies) {
   // fit the steady output's amplitude and phase.
   for (const double period : {6.0, 12.0, 20.0}) {
     PendulumModel model;
-    model.configure(120, 50, 20);  // 1.20 Hz, 0.50, 50 Hz
+    const PendulumModel::Response response = PendulumModel::design(120, 50, 20);  // 1.20 Hz, 0.50, 50 Hz
     const double wn = 2 * kPi * 1.2, w = 2 * kPi / period, amp = 100000.0;
     model.reset(Vec2{0, 0});
     double sc = 0, cc = 0;
@@ -159,7 +160,7 @@ TEST(SeaCompensation, PendulumModelHasTheSecondOrderResponseAtRollFrequencies) {
     const double fit_from = 200 - 6 * period;  // the last six whole periods
     for (int k = 0; k < 50 * 200; ++k) {
       const double t = k * 0.02;
-      const Vec2 out = model.step(Vec2{static_cast<int32_t>(std::lround(amp * std::sin(w * t))), 0});
+      const Vec2 out = model.step(Vec2{static_cast<int32_t>(std::lround(amp * std::sin(w * t))), 0}, response);
       if (t >= fit_from - 1e-9) {
         sc += out.x * std::sin(w * t);
         cc += out.x * std::cos(w * t);
@@ -175,22 +176,22 @@ TEST(SeaCompensation, PendulumModelHasTheSecondOrderResponseAtRollFrequencies) {
 
 TEST(SeaCompensation, PendulumModelAtFnZeroIsTheIdentity) {
   PendulumModel model;
-  model.configure(0, 50, 20);
+  const PendulumModel::Response response = PendulumModel::design(0, 50, 20);
   model.reset(Vec2{0, 0});
-  EXPECT_EQ(model.step(Vec2{1234, -567}).x, 1234);
-  EXPECT_EQ(model.step(Vec2{1234, -567}).y, -567);
+  EXPECT_EQ(model.step(Vec2{1234, -567}, response).x, 1234);
+  EXPECT_EQ(model.step(Vec2{1234, -567}, response).y, -567);
 }
 
 TEST(SeaCompensation, NarrowBandFindsTheFrequencyAndTheRateOfARoll) {
   // phi = A sin(w t) about a mean: w0^2 -> w^2, rate -> A w cos(w t).
   const double amp = 0.3, w = 2 * kPi / 10.0, mean = 0.05;
   NarrowBand nb;
-  nb.configure(to_q(std::pow(2 * kPi / 4, 2)), 0, 20, 0);
-  nb.reset(to_q(mean));
+  const NarrowBand::Shape shape = NarrowBand::shape(to_q(std::pow(2 * kPi / 4, 2)), 0, 20);
+  nb.reset(to_q(mean), shape, 0);
   double worst_rate = 0;
   for (int k = 0; k < 50 * 400; ++k) {
     const double t = k * 0.02;
-    nb.update(to_q(mean + amp * std::sin(w * t)));
+    nb.update(to_q(mean + amp * std::sin(w * t)), shape);
     if (t > 300) worst_rate = std::fmax(worst_rate, std::fabs(q(nb.rate()) - amp * w * std::cos(w * t)));
   }
   EXPECT_NEAR(std::sqrt(q(nb.w0_sq())), w, 0.01 * w);
@@ -208,15 +209,15 @@ TEST(SeaCompensation, NarrowBandFollowsANewPeriodNoFasterThanItsSlewAndGetsThere
   // slew it reaches it), and it still reaches each period within 2 %.
   const double amp = 0.2, w1 = 2 * kPi / 10.0, w2 = 2 * kPi / 5.0, limit = std::pow(2 * kPi / 4, 2);
   NarrowBand nb;
-  nb.configure(to_q(limit), 0, 20, 0);
-  nb.reset(0);
+  const NarrowBand::Shape shape = NarrowBand::shape(to_q(limit), 0, 20);
+  nb.reset(0, shape, 0);
   double phase = 0, last = q(nb.w0_sq()), worst_step = 0, highest_before = 0;
   for (int k = 0; k < 50 * 600; ++k) {
     const double t = k * 0.02;
     const double w = t < 300 ? w1 : w2;
     if (t >= 100) phase += w * 0.02;
     const double burst = (t >= 100 && t < 103) ? 0.4 * std::sin(2 * kPi * (t - 100) / 2) : 0;
-    nb.update(to_q(amp * std::sin(phase) + burst));
+    nb.update(to_q(amp * std::sin(phase) + burst), shape);
     const double now = q(nb.w0_sq());
     worst_step = std::fmax(worst_step, std::fabs(now - last) / last);
     if (t < 300) highest_before = std::fmax(highest_before, now);
@@ -310,6 +311,83 @@ TEST(SeaCompensation, MatchedFrameDelayIsTwoZetaOverWnAndThePotsAge) {
   sea.configure(s);
   const double delay_s = 2 * 0.5 / (2 * kPi * 1.2) + 0.010;
   EXPECT_NEAR(sea.delay_cycles_q8() / 256.0, delay_s / 0.020, 0.02);
+}
+
+// A roll of 10 s and a pitch of 7 s on a sensor above the roll axis, from
+// cycle `from` for `n` cycles: the outputs, for comparing two estimates.
+std::vector<SeaCompensation::Output> run_roll(SeaCompensation& sea, int from, int n) {
+  std::vector<SeaCompensation::Output> outs;
+  for (int k = from; k < from + n; ++k) {
+    const double t = k * 0.02;
+    const Tilt p{to_q(0.05 * std::sin(2 * kPi * t / 7)), to_q(0.2 * std::sin(2 * kPi * t / 10))};
+    SeaCompensation::Output out;
+    sea.step(Vec2{1000 + k % 13, -400}, p, to_q(5.0), out);
+    sea.update_turn((9000 + k) % 36000, out);
+    outs.push_back(out);
+  }
+  return outs;
+}
+
+bool same(const std::vector<SeaCompensation::Output>& a, const std::vector<SeaCompensation::Output>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const SeaCompensation::Output& x = a[i];
+    const SeaCompensation::Output& y = b[i];
+    if (x.field.x != y.field.x || x.field.y != y.field.y || x.tilt.pitch != y.tilt.pitch ||
+        x.tilt.roll != y.tilt.roll || x.tilt_no_turn.pitch != y.tilt_no_turn.pitch ||
+        x.tilt_no_turn.roll != y.tilt_no_turn.roll) {
+      return false;
+    }
+  }
+  return true;
+}
+
+TEST(SeaCompensation, OnlyAChangeOfWhatTheEstimateIsMadeOfStartsItAgain) {
+  // After a minute of rolling, a configuration goes on (the same outputs
+  // as an estimate never reconfigured) or starts again (those of a fresh
+  // one) as the pendulum model, the arm, the period or the mode change:
+  // ALIGN, a calibration and DIP leave the motion alone, and so does a
+  // ZETA while FN is 0 (no model for it to shape).
+  Settings s = make_default_settings();
+  s.mode = HeadingMode::kVector;
+  s.arm_dm[2] = 60;
+  s.pend_fn_chz = 120;
+  s.pend_zeta_pct = 50;
+  const auto after = [&](const Settings& before, const Settings& changed) {
+    SeaCompensation kept, reconfigured, fresh;
+    kept.configure(before);
+    reconfigured.configure(before);
+    run_roll(kept, 0, 3000);
+    run_roll(reconfigured, 0, 3000);
+    reconfigured.configure(changed);
+    fresh.configure(changed);
+    const auto went_on = run_roll(kept, 3000, 500);
+    const auto got = run_roll(reconfigured, 3000, 500);
+    const auto started = run_roll(fresh, 3000, 500);
+    EXPECT_FALSE(same(went_on, started));  // the two are told apart
+    return same(got, went_on) ? 'k' : same(got, started) ? 's' : '?';
+  };
+  Settings t = s;
+  t.align_tenths = 25;
+  t.sensor.offset1 = 40;
+  EXPECT_EQ(after(s, t), 'k') << "ALIGN and a calibration";
+  t = s;
+  t.arm_dm[2] = 61;
+  EXPECT_EQ(after(s, t), 's') << "ARM";
+  t = s;
+  t.pend_zeta_pct = 60;
+  EXPECT_EQ(after(s, t), 's') << "ZETA";
+  t = s;
+  t.pend_fn_chz = 0;
+  EXPECT_EQ(after(s, t), 's') << "FN to 0";
+  Settings no_model = s;
+  no_model.pend_fn_chz = 0;
+  t = no_model;
+  t.pend_zeta_pct = 60;
+  EXPECT_EQ(after(no_model, t), 'k') << "ZETA without a model";
+  t = s;
+  t.control_period_ms = 40;
+  EXPECT_EQ(after(s, t), 's') << "PERIOD";
 }
 
 }  // namespace

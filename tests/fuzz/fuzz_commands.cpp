@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         const uint32_t now = static_cast<uint32_t>(i) * 100u;
         compass::CommandContext c{s,     variation, speed, utc, protection, (i & 64u) != 0,
                                   compass::port::ResetCause::kPowerOn, static_cast<uint8_t>(i & 15u), now, now,
-                                  s.baud, compass::ShipSentenceResult{}};
+                                  static_cast<uint16_t>(s.baud), compass::ShipSentenceResult{}};
         compass::nmea::SentenceBuilder reply;
         compass::handle_line(reinterpret_cast<const char*>(data + start), static_cast<uint8_t>(n), c, reply);
         if (compass::validate(s) != compass::SettingsError::kNone) std::abort();

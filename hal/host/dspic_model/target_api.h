@@ -22,7 +22,6 @@ void loop_once();
 
 const compass::ChainOutput& output();
 const compass::FirmwareCounters& counters();
-uint32_t hdg_count();
 uint32_t now_ms();  // the firmware's own clock (Timer1)
 uint32_t last_cycle_ms();
 uint32_t next_cycle_ms();

@@ -59,7 +59,6 @@ void loop_once() { ModelBoard::loop_once(firmware); }
 
 const compass::ChainOutput& output() { return firmware.output(); }
 const compass::FirmwareCounters& counters() { return firmware.counters(); }
-uint32_t hdg_count() { return firmware.hdg_count(); }
 uint32_t now_ms() { return ModelBoard::Clock::now_ms(); }
 uint32_t last_cycle_ms() { return firmware.last_cycle_ms(); }
 uint32_t next_cycle_ms() { return firmware.next_cycle_ms(); }
