@@ -146,25 +146,30 @@ COMPASS_NOINLINE bool set_calibration(const SettingRow& row, const Sentence& in,
 // ---- SET: the value, parsed into a copy of the settings. False after an
 // error reply.
 
-COMPASS_NOINLINE bool set_value(const SettingRow& row, uint8_t which, const Sentence& in, uint8_t first,
-                                CommandContext& c, Settings& copy, nmea::SentenceBuilder& r) {
+// The value of a row, its fields checked; for CALDATA only the checks, and
+// then kCalData: its five numbers are the caller's to parse
+// (set_calibration), beside this frame, not beneath it, on the firmware's
+// deepest stack path.
+enum class SetOutcome : uint8_t { kRefused, kSet, kCalData };
+COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, const Sentence& in, uint8_t first,
+                                      CommandContext& c, Settings& copy, nmea::SentenceBuilder& r) {
   const Field value = in.field(first);
   const uint8_t values = static_cast<uint8_t>(in.count - first);
   const uint8_t wanted = row.kind == ValueKind::kCalData ? 5 : 1;
   // FIELDS
   if (values > wanted || in.too_many) {
     error_reply(r, "FIELDS", "TOOMANY");
-    return false;
+    return SetOutcome::kRefused;
   }
   if (values < wanted) {
     error_reply(r, "VALUE", "MISSING");
-    return false;
+    return SetOutcome::kRefused;
   }
   // VALUE
   for (uint8_t k = first; k < in.count; ++k) {
     if (in.field(k).empty()) {
       error_reply(r, "VALUE", "EMPTY");
-      return false;
+      return SetOutcome::kRefused;
     }
   }
   int32_t v = 0;
@@ -173,10 +178,10 @@ COMPASS_NOINLINE bool set_value(const SettingRow& row, uint8_t which, const Sent
       if (!parse_fixed(value, row.decimals, v)) break;
       if (v < row.lo || v > row.hi) {
         error_reply(r, row.name, "RANGE");
-        return false;
+        return SetOutcome::kRefused;
       }
       write_field(copy, row, which, v);
-      return true;
+      return SetOutcome::kSet;
     case ValueKind::kMode:
       if (value.is("RAW")) {
         copy.mode = HeadingMode::kRaw;
@@ -186,45 +191,45 @@ COMPASS_NOINLINE bool set_value(const SettingRow& row, uint8_t which, const Sent
         copy.mode = HeadingMode::kVector;
       } else {
         error_reply(r, row.name, "RANGE");
-        return false;
+        return SetOutcome::kRefused;
       }
-      return true;
+      return SetOutcome::kSet;
     case ValueKind::kVariation:
       if (value.is("NONE")) {
         copy.manual_variation_set = false;
-        return true;
+        return SetOutcome::kSet;
       }
       if (!parse_fixed(value, 1, v)) break;
       if (v < row.lo || v > row.hi) {
         error_reply(r, row.name, "RANGE");
-        return false;
+        return SetOutcome::kRefused;
       }
       copy.manual_variation_set = true;
       copy.manual_variation_tenths = static_cast<int16_t>(v);
-      return true;
+      return SetOutcome::kSet;
     case ValueKind::kBaud:
       if (!parse_fixed(value, 0, v)) break;
       if (v != 4800 && v != 38400) {
         error_reply(r, row.name, "RANGE");
-        return false;
+        return SetOutcome::kRefused;
       }
       copy.baud = static_cast<uint32_t>(v);
-      return true;
+      return SetOutcome::kSet;
     case ValueKind::kSpeed:
       // Runtime: applied here, since nothing in the settings can refuse it.
       if (value.is("AUTO")) {
         c.speed.automatic();
-        return true;
+        return SetOutcome::kSet;
       }
       if (!parse_fixed(value, 1, v)) break;
       if (v < row.lo || v > row.hi) {
         error_reply(r, row.name, "RANGE");
-        return false;
+        return SetOutcome::kRefused;
       }
       c.speed.by_hand(static_cast<uint16_t>(v));
-      return true;
+      return SetOutcome::kSet;
     case ValueKind::kCalData:
-      return set_calibration(row, in, first, copy, r);
+      return SetOutcome::kCalData;
     case ValueKind::kCalStatus:
     case ValueKind::kResetCause:
     case ValueKind::kVersion:
@@ -232,7 +237,7 @@ COMPASS_NOINLINE bool set_value(const SettingRow& row, uint8_t which, const Sent
       break;
   }
   error_reply(r, "VALUE", "RANGE");  // a value that does not parse
-  return false;
+  return SetOutcome::kRefused;
 }
 
 // ---- Dispatch
@@ -329,7 +334,8 @@ COMPASS_NOINLINE CommandAction handle_set(const Sentence& in, CommandContext& c,
   uint8_t kept[kMaxSpan];
   uint8_t* bytes = reinterpret_cast<uint8_t*>(&c.settings) + span.offset;
   for (uint8_t k = 0; k < span.size; ++k) kept[k] = bytes[k];
-  bool ok = set_value(*row, which, in, next, c, c.settings, r);
+  const SetOutcome set = set_value(*row, which, in, next, c, c.settings, r);
+  bool ok = set == SetOutcome::kSet || (set == SetOutcome::kCalData && set_calibration(*row, in, next, c.settings, r));
   if (ok) {
     // The sentences must fit the line now as well as after the next start.
     SettingsError e = validate(c.settings);

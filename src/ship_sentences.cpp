@@ -1,6 +1,7 @@
 #include "compass/ship_sentences.h"
 
 #include "compass/corrections.h"
+#include "compass/fixed_point.h"
 
 namespace compass {
 namespace {
@@ -45,15 +46,31 @@ bool parse_utc(const Field& f, uint32_t& cs) {
   return true;
 }
 
-// Course (degrees true) and speed (knots) over ground, as a fix, which
-// also gives the speed.
-bool take_ground(const Field& course, const Field& knots, uint32_t at_ms, ShipSpeed::Source source,
+// Course (degrees true) and speed (knots) over ground, fields `course`
+// and `knots` of s, as a fix, which also gives the speed. The fields are
+// taken here, not by the caller: each a temporary on the stack of the
+// firmware's deepest path otherwise.
+bool take_ground(const nmea::Sentence& s, uint8_t course, uint8_t knots, uint32_t at_ms, ShipSpeed::Source source,
                  ShipSpeed& speed, GnssFix& fix) {
   int32_t cog_x100 = 0, kn_x100 = 0;
-  if (!parse_x100(course, 36000, cog_x100) || !parse_x100(knots, 6000, kn_x100)) return false;
+  if (!parse_x100(s.field(course), 36000, cog_x100) || !parse_x100(s.field(knots), 6000, kn_x100)) return false;
   fix = GnssFix{at_ms, cog_x100 == 36000 ? 0 : cog_x100, ShipSpeed::knots_x100_to_cm_s(kn_x100)};
   speed.over_ground(fix.speed_cm_s, at_ms, source);
   return true;
+}
+
+// RMC's time (field 1) and variation (10, 11), in their own frame, off the
+// fix's path.
+COMPASS_NOINLINE void take_rmc_time_and_variation(const nmea::Sentence& s, uint32_t at_ms, Variation& variation,
+                                                  Utc& utc) {
+  uint32_t cs = 0;
+  if (parse_utc(s.field(1), cs)) utc.set(cs, at_ms);
+  int32_t var = 0;
+  const bool west = letter(s.field(11), 'W');
+  if (parse_fixed(s.field(10), 1, var, true) && var >= 0 && var <= kMaxVariationTenths &&
+      (west || letter(s.field(11), 'E'))) {
+    variation.from_rmc(static_cast<int16_t>(west ? -var : var), at_ms);
+  }
 }
 
 }  // namespace
@@ -68,21 +85,14 @@ void read_ship_sentence(const nmea::Sentence& s, uint32_t at_ms, Variation& vari
       // 1 UTC, 2 status, 3-6 position, 7 speed kn, 8 course true, 9 date,
       // 10 variation, 11 E/W, 12 mode (2.3), 13 navigational status (4.10).
       if (n < 12 || !letter(s.field(2), 'A') || (n > 12 && mode_refused(s.field(12)))) break;
-      uint32_t cs = 0;
-      if (parse_utc(s.field(1), cs)) utc.set(cs, at_ms);
-      int32_t var = 0;
-      const bool west = letter(s.field(11), 'W');
-      if (parse_fixed(s.field(10), 1, var, true) && var >= 0 && var <= kMaxVariationTenths &&
-          (west || letter(s.field(11), 'E'))) {
-        variation.from_rmc(static_cast<int16_t>(west ? -var : var), at_ms);
-      }
-      r.fix = take_ground(s.field(8), s.field(7), at_ms, ShipSpeed::Source::kRmc, speed, r.gnss);
+      take_rmc_time_and_variation(s, at_ms, variation, utc);
+      r.fix = take_ground(s, 8, 7, at_ms, ShipSpeed::Source::kRmc, speed, r.gnss);
       break;
     }
     case kVtg:
       // 1 course true, 2 T, 3 course magnetic, 4 M, 5 speed kn, 6 N, 7 km/h, 8 K, 9 mode.
       if (n < 9 || (n > 9 && mode_refused(s.field(9)))) break;
-      r.fix = take_ground(s.field(1), s.field(5), at_ms, ShipSpeed::Source::kVtg, speed, r.gnss);
+      r.fix = take_ground(s, 1, 5, at_ms, ShipSpeed::Source::kVtg, speed, r.gnss);
       break;
     case kVhw: {
       // 1 heading true, 2 T, 3 heading magnetic, 4 M, 5 speed through water kn, 6 N, 7 km/h, 8 K.

@@ -367,27 +367,27 @@ TEST(SeaCompensation, OnlyAChangeOfWhatTheEstimateIsMadeOfStartsItAgain) {
     EXPECT_FALSE(same(went_on, started));  // the two are told apart
     return same(got, went_on) ? 'k' : same(got, started) ? 's' : '?';
   };
-  Settings t = s;
-  t.align_tenths = 25;
-  t.sensor.offset1 = 40;
-  EXPECT_EQ(after(s, t), 'k') << "ALIGN and a calibration";
-  t = s;
-  t.arm_dm[2] = 61;
-  EXPECT_EQ(after(s, t), 's') << "ARM";
-  t = s;
-  t.pend_zeta_pct = 60;
-  EXPECT_EQ(after(s, t), 's') << "ZETA";
-  t = s;
-  t.pend_fn_chz = 0;
-  EXPECT_EQ(after(s, t), 's') << "FN to 0";
   Settings no_model = s;
   no_model.pend_fn_chz = 0;
-  t = no_model;
-  t.pend_zeta_pct = 60;
-  EXPECT_EQ(after(no_model, t), 'k') << "ZETA without a model";
-  t = s;
-  t.control_period_ms = 40;
-  EXPECT_EQ(after(s, t), 's') << "PERIOD";
+  struct Case {
+    const char* what;
+    const Settings* from;
+    void (*change)(Settings&);
+    char expected;  // k: kept on, s: started again
+  };
+  const Case cases[] = {
+      {"ALIGN and a calibration", &s, [](Settings& t) { t.align_tenths = 25, t.sensor.offset1 = 40; }, 'k'},
+      {"ARM", &s, [](Settings& t) { t.arm_dm[2] = 61; }, 's'},
+      {"ZETA", &s, [](Settings& t) { t.pend_zeta_pct = 60; }, 's'},
+      {"FN to 0", &s, [](Settings& t) { t.pend_fn_chz = 0; }, 's'},
+      {"ZETA without a model", &no_model, [](Settings& t) { t.pend_zeta_pct = 60; }, 'k'},
+      {"PERIOD", &s, [](Settings& t) { t.control_period_ms = 40; }, 's'},
+  };
+  for (const Case& c : cases) {
+    Settings t = *c.from;
+    c.change(t);
+    EXPECT_EQ(after(*c.from, t), c.expected) << c.what;
+  }
 }
 
 }  // namespace
