@@ -176,6 +176,12 @@ void CalibrationSession::begin_finish(CalibrationMethod method, int16_t variatio
   state_ = State::kFinishing;
 }
 
+// Out of line: built for each of the deviation fit's steps.
+COMPASS_NOINLINE DeviationSwing::Lent CalibrationSession::lent() {
+  return DeviationSwing::Lent{&result_.fitted,    &fit_.system,      &shared_.deviation, &result_.deviation,
+                              variation_tenths_, solve_k_, solve_i_};
+}
+
 void CalibrationSession::done(CalibrationVerdict v) {
   result_.verdict = v;
   state_ = State::kIdle;

@@ -96,15 +96,16 @@ foreach(licence free pro)
   set_tests_properties(Budget.Flash.${licence} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endforeach()
 # The stack's reserve (cmake/dspic_stack.cmake) guards the RAM at link
-# time: the image links in the part's 2 KB with it, and 100 B more of
-# static RAM is refused.
+# time: the image links in the part's 2 KB with it and as much more static
+# RAM as is spare, and 2 B more than that is refused.
 add_test(NAME Budget.StackReserve
   COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/bench/dspic_flash_xc16.py --check-stack-reserve
     --work ${CMAKE_BINARY_DIR}/xc16-stack)
 set_tests_properties(Budget.StackReserve PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS xc16)
 # RAM: XC16's static RAM and the deepest of the three stack estimates,
 # within the 1,792 B bound.
-add_test(NAME Budget.Ram COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/budgets.py --check-ram)
+add_test(NAME Budget.Ram COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/budgets.py --check-ram
+  --work ${CMAKE_BINARY_DIR}/xc16-ram)
 set_tests_properties(Budget.Ram PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED avr_proxy_images SKIP_RETURN_CODE 77
   LABELS "avr-proxy;xc16")
 add_test(NAME Budget.Cpu COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/budgets.py --check-cpu)

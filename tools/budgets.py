@@ -8,7 +8,8 @@
     tools/budgets.py --check-cpu  (ctest Budget.Cpu: fails when a worst
                                    update's estimate passes 25 % of Fcy)
 
-    tools/budgets.py --check-ram  (ctest Budget.Ram: fails when .data + .bss
+    tools/budgets.py --check-ram [--work DIR]
+                                  (ctest Budget.Ram: fails when .data + .bss
                                    from XC16's link and the deepest of the
                                    three stack estimates pass 1,792 B)
 
@@ -114,9 +115,11 @@ class NoXc16(Exception):
     pass
 
 
-def xc16(level):
-    """dspic_flash_xc16.py's figures at a licence's optimization."""
-    r = subprocess.run([sys.executable, os.path.join(ROOT, "tools/bench/dspic_flash_xc16.py"), "-O", level, "--json"],
+def xc16(level, work=None):
+    """dspic_flash_xc16.py's figures at a licence's optimization (in `work`,
+    when given: a test running beside another measurement has its own)."""
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "tools/bench/dspic_flash_xc16.py"), "-O", level, "--json"]
+                       + (["--work", work] if work else []),
                        text=True, capture_output=True, cwd=ROOT)
     if r.returncode == SKIP:
         raise NoXc16(r.stderr.strip())
@@ -188,7 +191,7 @@ def table():
                  f"{dspic_static_ram():,} B)", f"{RAM_BUDGET_ESTIMATOR:,} B (goal {RAM_BUDGET:,} B)"))
     rows.append(("dsPIC30F4012 stack's reserve, the link's --stack (cmake/dspic_stack.cmake): the deepest estimate "
                  "and a margin, so that xc16-ld, given the part's 2 KB, refuses an image whose static RAM grows into "
-                 "it (ctest Budget.StackReserve: 100 B more is refused)",
+                 "it (ctest Budget.StackReserve: it links with the spare filled, and 2 B more is refused)",
                  f"{STACK_RESERVE} B = {stack} + {STACK_RESERVE - stack}; with the linker's 16 B guard band, "
                  f"{DSPIC_RAM - static - STACK_RESERVE - 16:,} B of RAM to spare", f"{DSPIC_RAM:,} B"))
     for name, what in (IMAGES[1], IMAGES[3]):
@@ -241,12 +244,12 @@ def check_cpu():
     return 1 if failed else 0
 
 
-def check_ram():
+def check_ram(work=None):
     """Budget.Ram: XC16's static RAM (Free) and the deepest stack estimate of
     three (XC16's frames, clang's call graph, the AVR's painted mark), within
     RAM_BUDGET_ESTIMATOR. 77 without the toolchain (CI requires it)."""
     try:
-        free = xc16("free")
+        free = xc16("free", work)
     except NoXc16 as e:
         print(f"budgets: the RAM bound is XC16's link, and {e}", file=sys.stderr)
         return SKIP
@@ -292,7 +295,8 @@ def main():
     if "--check-cpu" in sys.argv:
         return check_cpu()
     if "--check-ram" in sys.argv:
-        return check_ram()
+        work = sys.argv[sys.argv.index("--work") + 1] if "--work" in sys.argv else None
+        return check_ram(work)
     try:
         text = table()
     except NoXc16 as e:

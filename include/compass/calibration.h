@@ -143,10 +143,7 @@ class CalibrationSession {
   // One sector's squared radial misfit, per mille squared (-1: empty).
   int64_t sector_misfit(uint8_t s, const SensorCalibration& cal) const;
   void done(CalibrationVerdict v);
-  DeviationSwing::Lent lent() {
-    return DeviationSwing::Lent{&result_.fitted,    &fit_.system,      &shared_.deviation, &result_.deviation,
-                                variation_tenths_, solve_k_, solve_i_};
-  }
+  DeviationSwing::Lent lent();  // what the deviation fit's steps are lent
 
   State state_ = State::kIdle;
   // Samples are kept as u = (raw - first) >> shift_, |u| < 2^11: relative to

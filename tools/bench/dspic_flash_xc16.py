@@ -458,13 +458,19 @@ def device_script(tools, work):
 
 def check_stack_reserve(tools, work, r):
     """Links the image as XC-DSC's would, without --noinhibit-exec, in the
-    part's memories with the reserve: it must link, and an image with
-    100 B more of static RAM must be refused. 0 when both hold."""
+    part's memories with the reserve: it must link with as much more static
+    RAM as is spare, and be refused with 2 B more than that. 0 when all holds."""
     reserve, margin = stack_reserve()
     script = device_script(tools, work)
-    probe_s, probe_o = os.path.join(work, "ram_probe.s"), os.path.join(work, "ram_probe.o")
-    open(probe_s, "w").write("\t.section .bss\n\t.global _ram_probe\n_ram_probe:\t.space 100\n")
-    run([tools.as_, "-p30F4012", probe_s, "-o", probe_o])
+    # The linker gives the stack what RAM is left; it needs the reserve and
+    # its guard band (--stackguard, 16 B by default) there.
+    spare = PART_RAM - r["ram_static_bytes"] - reserve - STACK_GUARD
+
+    def probe(size):
+        probe_s, probe_o = os.path.join(work, f"ram_probe_{size}.s"), os.path.join(work, f"ram_probe_{size}.o")
+        open(probe_s, "w").write(f"\t.section .bss\n\t.global _ram_probe\n_ram_probe:\t.space {size}\n")
+        run([tools.as_, "-p30F4012", probe_s, "-o", probe_o])
+        return probe_o
 
     def link_with(extra):
         cmd = [tools.ld, "-p30F4012", f"--script={script}", "--gc-sections", "-e", "__reset",
@@ -478,16 +484,18 @@ def check_stack_reserve(tools, work, r):
         return p.returncode == 0, (p.stderr.strip().splitlines() or [""])[-1]
 
     fits, why = link_with([])
-    # The linker gives the stack what RAM is left; it needs the reserve and
-    # its guard band (--stackguard, 16 B by default) there.
-    spare = PART_RAM - r["ram_static_bytes"] - reserve - STACK_GUARD
     print(f"dsPIC30F4012 link with the stack's reserve, --stack={reserve} (the deepest estimate and {margin} B), "
           f"in the part's {PART_RAM:,} B of RAM: static {r['ram_static_bytes']:,} B, the linker's guard band "
           f"{STACK_GUARD} B, {spare:,} B to spare")
     print(f"  the image: {'links' if fits else 'REFUSED: ' + why}")
-    grown, why_grown = link_with([probe_o])
-    print(f"  with 100 B more of static RAM: {'links (FAIL: the reserve does not guard it)' if grown else 'refused: ' + why_grown}")
-    return 0 if fits and not grown else 1
+    edge = fits
+    if spare > 0:
+        edge, why_edge = link_with([probe(spare)])
+        print(f"  with {spare} B more of static RAM, all that is spare: "
+              f"{'links' if edge else 'REFUSED (FAIL: the spare is not what the link leaves): ' + why_edge}")
+    grown, why_grown = link_with([probe(spare + 2)])
+    print(f"  with {spare + 2} B more: {'links (FAIL: the reserve does not guard it)' if grown else 'refused: ' + why_grown}")
+    return 0 if fits and edge and not grown else 1
 
 
 # ------------------------------------------------------------ the stack
@@ -656,7 +664,7 @@ def main():
     ap.add_argument("--max-words", type=int, help="fail (exit 1) when the image's flash exceeds this many words")
     ap.add_argument("--check-stack-reserve", action="store_true",
                     help="link in the part's memories with cmake/dspic_stack.cmake's --stack, without "
-                         "--noinhibit-exec: fail unless the image links and 100 B more of static RAM does not")
+                         "--noinhibit-exec: fail unless the image links with all its spare RAM filled and 2 B more does not")
     args = ap.parse_args()
     try:
         tools = Tools(toolchain())
