@@ -143,8 +143,8 @@ COMPASS_NOINLINE bool set_calibration(const SettingRow& row, const Sentence& in,
   return true;
 }
 
-// ---- SET: the value, parsed into a copy of the settings. False after an
-// error reply.
+// ---- SET: the value, parsed into a copy of the settings. Refused after
+// an error reply.
 
 // The value of a row, its fields checked; for CALDATA only the checks, and
 // then kCalData: its five numbers are the caller's to parse

@@ -139,7 +139,7 @@ namespace {
 enum Operand : uint8_t {
   kDTheta = 2, kDPhi = 3, kDdTheta = 4, kDdPhi = 5, kDPsi = 6,
   kSt = 8, kCt = 9, kSp = 10, kCp = 11,
-  kRates = 12, kYt = kRates + 6, kYp, kTp, kOperands,
+  kRates = 12, kYt = kRates + 6, kYp, kTp,
   kNone = 0xFF
 };
 struct Term {

@@ -164,19 +164,17 @@ def table():
     rows.append(("Calibration finish (ellipse fit), AVR proxy: whole / longest pass between two cycles",
                  f"{rep['calibration_finish_cycles']:,} / {rep['calibration_step_worst_cycles']:,} cycles in "
                  f"{rep['calibration_steps']} passes", "the gap between cycles"))
-    painted = max(reps[name][0]["stack_bytes"] for name, _ in IMAGES)
+    ram = ram_figures(free, reps)
+    painted, graph, static, stack, total = ram["painted"], ram["graph"], ram["static"], ram["stack"], ram["total"]
     deepest = max(IMAGES, key=lambda i: reps[i[0]][0]["stack_bytes"])[1]
-    graph, graph_main, graph_nested = dspic_stack_estimate()
+    _, graph_main, graph_nested = ram["graph_all"]
     rows.append(("dsPIC30F4012 stack, **estimate** from the static call graph: clang's MSP430 frames with the "
                  "dsPIC's 4-byte calls, its interrupt context, one handler at a time (INTCON1.NSTDIS)",
                  f"{graph} B (the main loop {graph_main} B and its deepest handler); nested by priority, the "
                  f"part's default, {graph_nested} B", "—"))
     frames = free["stack"]
-    stack = max(painted, graph, frames["deepest_bytes"])
     global STACK_RESERVE
     STACK_RESERVE = stack_reserve_for(stack)
-    static = free["ram_static_bytes"]
-    total = static + stack
     verdict = ("within" if total <= RAM_BUDGET else
                f"within the {RAM_BUDGET_ESTIMATOR:,} B bound, **over the {RAM_BUDGET:,} B goal**" if total <= RAM_BUDGET_ESTIMATOR
                else f"**over the {RAM_BUDGET_ESTIMATOR:,} B bound**, within the part's 2,048 B" if total <= DSPIC_RAM
@@ -244,6 +242,18 @@ def check_cpu():
     return 1 if failed else 0
 
 
+def ram_figures(free, reps):
+    """The RAM figure: XC16's static RAM (Free) and the deepest of the three
+    stack estimates (XC16's frames, clang's call graph, the AVR's painted
+    mark), from XC16's figures and the proxy's reports."""
+    painted = max(reps[name][0]["stack_bytes"] for name, _ in IMAGES)
+    graph_all = dspic_stack_estimate()
+    frames = free["stack"]["deepest_bytes"]
+    static, stack = free["ram_static_bytes"], max(painted, graph_all[0], frames)
+    return {"painted": painted, "graph": graph_all[0], "graph_all": graph_all, "frames": frames,
+            "static": static, "stack": stack, "total": static + stack}
+
+
 def check_ram(work=None):
     """Budget.Ram: XC16's static RAM (Free) and the deepest stack estimate of
     three (XC16's frames, clang's call graph, the AVR's painted mark), within
@@ -253,15 +263,11 @@ def check_ram(work=None):
     except NoXc16 as e:
         print(f"budgets: the RAM bound is XC16's link, and {e}", file=sys.stderr)
         return SKIP
-    painted = max(proxy_report(name)[0]["stack_bytes"] for name, _ in IMAGES)
-    graph = dspic_stack_estimate()[0]
-    frames = free["stack"]["deepest_bytes"]
-    static, stack = free["ram_static_bytes"], max(painted, graph, frames)
-    total = static + stack
-    ok = total <= RAM_BUDGET_ESTIMATOR
-    print(f"{'ok' if ok else 'FAIL'}: RAM {static:,} static + {stack} stack = {total:,} B (stack estimates: XC16's "
-          f"frames {frames}, clang's call graph {graph}, the AVR's painted mark {painted}); bound "
-          f"{RAM_BUDGET_ESTIMATOR:,} B, goal {RAM_BUDGET:,} B")
+    ram = ram_figures(free, {name: proxy_report(name) for name, _ in IMAGES})
+    ok = ram["total"] <= RAM_BUDGET_ESTIMATOR
+    print(f"{'ok' if ok else 'FAIL'}: RAM {ram['static']:,} static + {ram['stack']} stack = {ram['total']:,} B "
+          f"(stack estimates: XC16's frames {ram['frames']}, clang's call graph {ram['graph']}, the AVR's painted "
+          f"mark {ram['painted']}); bound {RAM_BUDGET_ESTIMATOR:,} B, goal {RAM_BUDGET:,} B")
     return 0 if ok else 1
 
 

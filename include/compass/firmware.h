@@ -53,7 +53,6 @@ struct FirmwareState {
     uint16_t tilt_max_cdeg = 0;   // the largest |pitch| or |roll| in it
   };
 
-
   uint32_t next_cycle_ms_ = 0;
   uint32_t last_cycle_ms_ = 0;
   // The board opens the line at the settings' BAUD at a start (restart);
