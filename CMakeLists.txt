@@ -81,6 +81,7 @@ add_library(compass_host STATIC
   hal/host/dspic_model/scheduler.cpp
   hal/host/dspic_model/timers.cpp
   hal/host/dspic_model/uart.cpp
+  hal/host/backup.cpp
   hal/host/replay.cpp
   hal/host/rx_script.cpp
   hal/host/stream.cpp

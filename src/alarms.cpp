@@ -1,6 +1,18 @@
 #include "compass/alarms.h"
 
+#include "compass/fixed_point.h"
+
 namespace compass {
+
+COMPASS_NOINLINE void AlarmSet::set(Alarm a, bool active, uint32_t now_ms) {
+  const uint8_t bit = mask(a);
+  if (((active_ & bit) != 0) != active) {
+    active_ = static_cast<uint8_t>(active ? active_ | bit : active_ & ~bit);
+    changed_ = static_cast<uint8_t>(changed_ | bit);
+    acknowledged_ = static_cast<uint8_t>(acknowledged_ & ~bit);  // a new condition
+    changed_ms_[static_cast<uint8_t>(a)] = now_ms;
+  }
+}
 
 uint16_t alarm_number(Alarm a) { return static_cast<uint16_t>(static_cast<uint8_t>(a) + 1u); }
 
@@ -20,6 +32,10 @@ const char* alarm_text(Alarm a) {
 #include "compass/heading_chain.h"
 
 namespace compass {
+
+COMPASS_NOINLINE bool AlarmMonitor::at_rail(uint16_t x_sum, uint16_t y_sum) {
+  return x_sum <= kRailLowSum || y_sum <= kRailLowSum || x_sum >= kRailHighSum || y_sum >= kRailHighSum;
+}
 
 void AlarmMonitor::update(AlarmSet& alarms, const Settings& s, bool frontend_ok,
                           bool pendulum_fresh, uint16_t x_sum, uint16_t y_sum,

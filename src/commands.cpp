@@ -69,8 +69,7 @@ void get_value(const SettingRow& row, uint8_t which, const CommandContext& c, bo
       const Variation::Value v =
           stored ? Variation::Value{s.manual_variation_set, false, s.manual_variation_tenths,
                                     s.manual_variation_set ? Variation::Source::kHand : Variation::Source::kNone}
-                 : c.variation.at(c.now_ms, uint32_t{s.rmc_lapse_s} * 1000u, s.manual_variation_set,
-                                  s.manual_variation_tenths);
+                 : c.variation.in_use(c.now_ms, s);
       r.fixed_or_null_field(v.valid, v.tenths, 1);
       r.text_field(variation_source(v.source));
       return;
@@ -79,7 +78,7 @@ void get_value(const SettingRow& row, uint8_t which, const CommandContext& c, bo
       r.fixed_field(static_cast<int32_t>(s.baud), 0);
       return;
     case ValueKind::kSpeed: {
-      const ShipSpeed::Value v = c.speed.at(c.now_ms, uint32_t{s.speed_lapse_s} * 1000u);
+      const ShipSpeed::Value v = c.speed.in_use(c.now_ms, s);
       r.fixed_or_null_field(v.valid, ShipSpeed::cm_s_to_tenths_knot(v.cm_s), 1);
       r.text_field(speed_source(v.source));
       return;
@@ -172,16 +171,11 @@ COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, cons
       return SetOutcome::kRefused;
     }
   }
+  // A number, at the row's decimals, within its range (BAUD's is its own).
   int32_t v = 0;
+  const bool number = parse_fixed(value, row.decimals, v);
+  const bool in_range = row.kind == ValueKind::kBaud ? (v == 4800 || v == 38400) : (v >= row.lo && v <= row.hi);
   switch (row.kind) {
-    case ValueKind::kInteger:
-      if (!parse_fixed(value, row.decimals, v)) break;
-      if (v < row.lo || v > row.hi) {
-        error_reply(r, row.name, "RANGE");
-        return SetOutcome::kRefused;
-      }
-      write_field(copy, row, which, v);
-      return SetOutcome::kSet;
     case ValueKind::kMode:
       if (value.is("RAW")) {
         copy.mode = HeadingMode::kRaw;
@@ -199,45 +193,43 @@ COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, cons
         copy.manual_variation_set = false;
         return SetOutcome::kSet;
       }
-      if (!parse_fixed(value, 1, v)) break;
-      if (v < row.lo || v > row.hi) {
-        error_reply(r, row.name, "RANGE");
-        return SetOutcome::kRefused;
-      }
-      copy.manual_variation_set = true;
-      copy.manual_variation_tenths = static_cast<int16_t>(v);
-      return SetOutcome::kSet;
-    case ValueKind::kBaud:
-      if (!parse_fixed(value, 0, v)) break;
-      if (v != 4800 && v != 38400) {
-        error_reply(r, row.name, "RANGE");
-        return SetOutcome::kRefused;
-      }
-      copy.baud = static_cast<uint32_t>(v);
-      return SetOutcome::kSet;
+      break;
     case ValueKind::kSpeed:
       // Runtime: applied here, since nothing in the settings can refuse it.
       if (value.is("AUTO")) {
         c.speed.automatic();
         return SetOutcome::kSet;
       }
-      if (!parse_fixed(value, 1, v)) break;
-      if (v < row.lo || v > row.hi) {
-        error_reply(r, row.name, "RANGE");
-        return SetOutcome::kRefused;
-      }
-      c.speed.by_hand(static_cast<uint16_t>(v));
-      return SetOutcome::kSet;
+      break;
     case ValueKind::kCalData:
       return SetOutcome::kCalData;
-    case ValueKind::kCalStatus:
-    case ValueKind::kResetCause:
-    case ValueKind::kVersion:
-    case ValueKind::kAlarms:
+    default:
       break;
   }
-  error_reply(r, "VALUE", "RANGE");  // a value that does not parse
-  return SetOutcome::kRefused;
+  if (!number) {
+    error_reply(r, "VALUE", "RANGE");  // a value that does not parse
+    return SetOutcome::kRefused;
+  }
+  if (!in_range) {
+    error_reply(r, row.name, "RANGE");
+    return SetOutcome::kRefused;
+  }
+  switch (row.kind) {
+    case ValueKind::kVariation:
+      copy.manual_variation_set = true;
+      copy.manual_variation_tenths = static_cast<int16_t>(v);
+      break;
+    case ValueKind::kBaud:
+      copy.baud = static_cast<uint32_t>(v);
+      break;
+    case ValueKind::kSpeed:
+      c.speed.by_hand(static_cast<uint16_t>(v));
+      break;
+    default:
+      write_field(copy, row, which, v);
+      break;
+  }
+  return SetOutcome::kSet;
 }
 
 // ---- Dispatch

@@ -1,5 +1,7 @@
 #include "compass/nmea.h"
 
+#include "compass/fixed_point.h"
+
 namespace compass {
 namespace nmea {
 namespace {
@@ -18,7 +20,7 @@ uint8_t checksum(const char* begin, const char* end) {
   return sum;
 }
 
-void SentenceBuilder::put(char c) {
+COMPASS_NOINLINE void SentenceBuilder::put(char c) {
   if (len_ < kMaxSentenceLength) {
     buf_[len_++] = c;
   } else {
@@ -45,6 +47,12 @@ void SentenceBuilder::start(const char* talker, const char* formatter) {
 }
 
 void SentenceBuilder::null_field() { put(','); }
+
+void SentenceBuilder::hex_or_null_field(bool known, uint16_t value, uint8_t digits) {
+  put(',');
+  if (!known) return;
+  while (digits-- != 0) put(hex_digit(static_cast<uint8_t>((value >> (4u * digits)) & 0x0Fu)));
+}
 
 void SentenceBuilder::fixed_or_null_field(bool known, int32_t value, uint8_t decimals) {
   if (known) {

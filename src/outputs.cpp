@@ -7,7 +7,7 @@ namespace compass {
 namespace {
 
 uint16_t period_of(const Settings& s, uint8_t kind) {
-  return sentence_periods(s)[kind < kSentenceKinds ? kind : kSentenceKinds - 1u];
+  return sentence_periods(s)[kind < kSlotKinds ? kind : kSlotKinds - 1u];
 }
 
 bool card_is_set(const int16_t card[kDeviationPoints]) {
@@ -17,12 +17,12 @@ bool card_is_set(const int16_t card[kDeviationPoints]) {
   return false;
 }
 
-int16_t wrapped_tenths(int32_t tenths) {
+COMPASS_NOINLINE int16_t wrapped_tenths(int32_t tenths) {
   return static_cast<int16_t>(static_cast<uint32_t>(wrap_cdeg(tenths * 10)) / 10u);
 }
 
 // XDR's tilt: cdeg to tenths, held to +/-limit.
-int16_t tenths_within(int32_t cdeg, int16_t limit) {
+COMPASS_NOINLINE int16_t tenths_within(int32_t cdeg, int16_t limit) {
   return static_cast<int16_t>(clamp32(div_round(cdeg, 10), -limit, limit));
 }
 

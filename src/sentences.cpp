@@ -90,6 +90,18 @@ bool build_xdr(nmea::SentenceBuilder& b, bool valid, int32_t pitch_tenths, int32
   return b.finish();
 }
 
+bool build_raw(nmea::SentenceBuilder& b, const uint16_t words[8], uint8_t missing) {
+  // The bit that makes each word null; flags go before the speed.
+  static constexpr uint8_t kNullWhen[8] = {0, kRawNoFrontend, kRawNoFrontend, kRawNoFrontend,
+                                           kRawNoPendulum, kRawNoPendulum, kRawNoSpeed, kRawNoVariation};
+  b.start("PK", "MZD");
+  for (uint8_t i = 0; i < 8; ++i) {
+    if (i == 6) b.hex_or_null_field(true, static_cast<uint16_t>(missing & (kRawNoFrontend | kRawNoPendulum)), 1);
+    b.hex_or_null_field((missing & kNullWhen[i]) == 0, words[i]);
+  }
+  return b.finish();
+}
+
 bool build_txt(nmea::SentenceBuilder& b, const char* text, const char* word) {
   b.start(kTalker, "TXT");
   b.digits_field(1, 2);

@@ -42,7 +42,7 @@ constexpr SettingRow kRows[] = {
      -kMaxArmDm, kMaxArmDm},
     {"PEND", Selector::kPendulum, ValueKind::kInteger, off(offsetof(Settings, pend_fn_chz)), 2, 2, false, 2,
      kInst, 0, kMaxPendFnChz},
-    {"SPEED", Selector::kNone, ValueKind::kSpeed, 0, 0, 0, false, 1, kRuntime, 0, ShipSpeed::kMaxTenthsKnot},
+    {"SPEED", Selector::kNone, ValueKind::kSpeed, 0, 0, 0, false, 2, kRuntime, 0, ShipSpeed::kMaxKnotsX100},
     {"SPEEDLAPSE", Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, speed_lapse_s)), 0, 2, false,
      0, 0, 1, 60},
     {"ROTDAMP", Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, rot_damping_ds)), 0, 2, false,
@@ -79,7 +79,7 @@ bool same(const char* a, const char* b, uint8_t n) {
 
 constexpr const char* kAxes[] = {"X", "Y", "Z"};
 constexpr const char* kFilters[] = {"POT", "HDG", "VPOT", "VHDG"};
-constexpr const char* kSentences[] = {"HDG", "HDM", "HDT", "THS", "ROT", "XDR"};
+constexpr const char* kSentences[] = {"HDG", "HDM", "HDT", "THS", "ROT", "XDR", "RAW"};
 constexpr const char* kPendulumWords[] = {"FN", "ZETA"};
 
 // Each selector's words, in Selector's order (none for kNone and kIndex36).
@@ -110,7 +110,7 @@ const SettingRow* setting_row(uint8_t i) { return i < kRowCount ? &kRows[i] : nu
 
 uint8_t selector_size(Selector s) {
   // In Selector's order: none, X|Y, X|Y|Z, the filters, the sentences, FN|ZETA, 0..35.
-  static constexpr uint8_t kSizes[] = {1, 2, 3, 4, 6, 2, kDeviationPoints};
+  static constexpr uint8_t kSizes[] = {1, 2, 3, 4, kSentenceKinds, 2, kDeviationPoints};
   const uint8_t i = static_cast<uint8_t>(s);
   return i < sizeof kSizes ? kSizes[i] : 1;
 }
@@ -208,33 +208,65 @@ void restore_processing_defaults(Settings& s) {
   }
 }
 
+namespace {
+
+// The row of each SettingsError, in its order; kNoRow for none.
+constexpr uint8_t kNoRow = 0xFF;
+constexpr uint8_t kRowOf[] = {
+    kNoRow,  // kNone
+    0,       // kMode: MODE
+    1, 2,    // kPitchLevel, kPitchGain: POTREF, POTGAIN
+    1, 2,    // kRollLevel, kRollGain
+    3, 3,    // kPotFilter, kHeadingFilter: FILTER
+    kNoRow,  // kControlPeriod
+    9,       // kHdgPeriod: SENT
+    3, 3,    // kVectorPotFilter, kVectorHeadingFilter
+    4,       // kDip: DIP
+    16,      // kSensorCalibration: CALDATA
+    9,       // kSentencePeriod
+    5,       // kDeviation: DEV
+    7,       // kVariation: VAR
+    8,       // kRmcLapse: RMCLAPSE
+    10,      // kBaud: BAUD
+    9,       // kBandwidth
+    11,      // kArm: ARM
+    12,      // kPendulum: PEND
+    6,       // kAlign: ALIGN
+    15,      // kRotDamping: ROTDAMP
+    14,      // kSpeedLapse: SPEEDLAPSE
+    9,       // kSlots
+};
+
+}  // namespace
+
+SettingsError range_error(const Settings& s) {
+  for (uint8_t i = 0; i < kRowCount; ++i) {
+    const SettingRow& row = kRows[i];
+    if (row.kind != ValueKind::kInteger && row.kind != ValueKind::kVariation) continue;
+    for (uint8_t k = 0; k < selector_size(row.selector); ++k) {
+      const int32_t v = read_field(s, row, k);
+      if (v >= row.lo && v <= row.hi) continue;
+      // The first error that names this row.
+      uint8_t e = 1;
+      while (kRowOf[e] != i) ++e;  // every such row has one (static_assert below)
+      return static_cast<SettingsError>(e);
+    }
+  }
+  return SettingsError::kNone;
+}
+
+constexpr bool every_ranged_row_named() {
+  for (uint8_t i = 0; i < kRowCount; ++i) {
+    if (kRows[i].kind != ValueKind::kInteger && kRows[i].kind != ValueKind::kVariation) continue;
+    bool named = false;
+    for (uint8_t e = 1; e < sizeof kRowOf; ++e) named = named || kRowOf[e] == i;
+    if (!named) return false;
+  }
+  return true;
+}
+static_assert(every_ranged_row_named(), "range_error names every row it checks");
+
 const char* refused_setting_name(SettingsError e) {
-  // The row of each SettingsError, in its order; kNoRow for none.
-  constexpr uint8_t kNoRow = 0xFF;
-  static constexpr uint8_t kRowOf[] = {
-      kNoRow,  // kNone
-      0,       // kMode: MODE
-      1, 2,    // kPitchLevel, kPitchGain: POTREF, POTGAIN
-      1, 2,    // kRollLevel, kRollGain
-      3, 3,    // kPotFilter, kHeadingFilter: FILTER
-      kNoRow,  // kControlPeriod
-      9,       // kHdgPeriod: SENT
-      3, 3,    // kVectorPotFilter, kVectorHeadingFilter
-      4,       // kDip: DIP
-      16,      // kSensorCalibration: CALDATA
-      9,       // kSentencePeriod
-      5,       // kDeviation: DEV
-      7,       // kVariation: VAR
-      8,       // kRmcLapse: RMCLAPSE
-      10,      // kBaud: BAUD
-      9,       // kBandwidth
-      11,      // kArm: ARM
-      12,      // kPendulum: PEND
-      6,       // kAlign: ALIGN
-      15,      // kRotDamping: ROTDAMP
-      14,      // kSpeedLapse: SPEEDLAPSE
-      9,       // kSlots
-  };
   const uint8_t i = static_cast<uint8_t>(e);
   const uint8_t row = i < sizeof kRowOf ? kRowOf[i] : kNoRow;
   return row < kRowCount ? kRows[row].name : "SETTINGS";

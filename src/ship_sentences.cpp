@@ -2,6 +2,7 @@
 
 #include "compass/corrections.h"
 #include "compass/fixed_point.h"
+#include "compass/settings.h"
 
 namespace compass {
 namespace {
@@ -112,6 +113,14 @@ void read_ship_sentence(const nmea::Sentence& s, uint32_t at_ms, Variation& vari
     default:
       break;
   }
+}
+
+Variation::Value Variation::in_use(uint32_t now_ms, const Settings& s) const {
+  return at(now_ms, uint32_t{s.rmc_lapse_s} * 1000u, s.manual_variation_set, s.manual_variation_tenths);
+}
+
+ShipSpeed::Value ShipSpeed::in_use(uint32_t now_ms, const Settings& s) const {
+  return at(now_ms, uint32_t{s.speed_lapse_s} * 1000u);
 }
 
 }  // namespace compass

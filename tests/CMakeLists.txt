@@ -32,6 +32,7 @@ add_executable(compass_tests
   hal/dspic30f4012/uart1_test.cpp
   hal/host/stream_test.cpp
   tools/paper_replay_test.cpp
+  tools/raw_sentence_test.cpp
   tools/replay_cli_test.cpp
   tools/receive_line_test.cpp
   support/nmea_check.cpp
@@ -237,3 +238,10 @@ add_test(NAME Tool.CompassToolOnCompassLive
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/compass_tool_test.py $<TARGET_FILE:compass-live>
           $<TARGET_FILE:compass-replay> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(Tool.CompassToolOnCompassLive PROPERTIES TIMEOUT 700 RUN_SERIAL TRUE LABELS long)
+
+# Record at sea, replay on the desk: compass-tool record on compass-live's
+# pty, log2stream, compass-replay from the unit's backup, HDG byte for byte.
+add_test(NAME Tool.RecordAndReplay
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/recording_test.py $<TARGET_FILE:compass-live>
+          $<TARGET_FILE:compass-replay> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(Tool.RecordAndReplay PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS long)

@@ -141,6 +141,15 @@ def xc16_rows(free, pro):
                      f"{words:,} words ({100 * words / DSPIC_FLASH_WORDS:.1f} %: code {r['code_words']:,}, of which "
                      f"helpers {r['groups']['runtime helpers']:,}; constants {r['const_words']:,}): {verdict}",
                      f"{DSPIC_FLASH_WORDS:,} words (goal {FLASH_GOAL_WORDS:,})"))
+    # What the raw sentence (SENT,RAW, $PKMZD) adds, its functions as linked.
+    raw = free.get("raw_sentence_words", {})
+    named = {"raw_cycle": "the cycle's RAW", "build_raw": "its layout", "hex_or_null_field": "a hex field"}
+    parts = ", ".join(f"{what} {w}" for key, what in named.items()
+                      for name, w in raw.items() if key in name)
+    rows.append(("dsPIC30F4012 flash and RAM the raw sentence adds (SENT,RAW, `$PKMZD`, for a recording): its own "
+                 "functions in XC16's link (Free), besides the call in the cycle; RAM: its countdown and its period in "
+                 "the settings; its builder's frame beside the chain's (docs/budgets.md: how the room was found)",
+                 f"{sum(raw.values()):,} words ({parts}); 4 B static", "within the flash and RAM above"))
     return rows
 
 

@@ -66,8 +66,17 @@ const StreamRow& StreamPlayer::at_cycle(uint64_t cycle) {
 void StreamPlayer::attach(Mcu& mcu) {
   mcu.analog = [this](uint8_t channel, uint64_t cycle) -> uint16_t {
     const StreamRow& r = at_cycle(cycle);
-    return channel == 0 ? r.pot_x : channel == 1 ? r.pot_y : 0;
+    if (channel > 1) return 0;
+    if (!r.pot_x_sum) return channel == 0 ? r.pot_x : r.pot_y;
+    // A row's sum S = 16 q + m: its n-th conversion of the axis reads
+    // q + 1 when n mod 16 < m, else q, so that any 16 in a row add up to
+    // S, whichever of them the reading takes.
+    Conversions& c = conversions_[channel];
+    if (c.row_ms != r.t_ms || !c.started) c = Conversions{r.t_ms, 0, true};
+    const uint16_t sum = channel == 0 ? *r.pot_x_sum : *r.pot_y_sum;
+    return static_cast<uint16_t>(sum / 16u + ((c.n++ % 16u) < sum % 16u ? 1u : 0u));
   };
+  mcu.adc_converts = [this](uint64_t cycle) { return !at_cycle(cycle).pot_missing; };
   mcu.slave.refresh = [this, &mcu](Cmps03Slave& slave) {
     const StreamRow& r = at_cycle(mcu.now());
     slave.answers = r.frontend_answers();

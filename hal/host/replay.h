@@ -45,6 +45,12 @@ class StreamPlayer {
   bool read_one();
 
   RowSource& source_;
+  struct Conversions {
+    uint32_t row_ms = 0;  // the row they are of
+    uint32_t n = 0;       // of the axis, in that row
+    bool started = false;
+  };
+  Conversions conversions_[2];
   std::deque<StreamRow> window_;
   bool ended_ = false;
   uint32_t first_ms_ = 0;

@@ -38,6 +38,7 @@ constexpr Column kColumns[] = {
     {"t_ms", true},          {"cmps_bearing", true}, {"cmps_s1", true},
     {"cmps_s2", true},       {"pot_x", true},        {"pot_y", true},
     {"true_heading", false}, {"true_pitch", false},  {"true_roll", false},
+    {"pot_x_sum", false},    {"pot_y_sum", false},   {"pot_missing", false},
 };
 
 class RowParser {
@@ -48,6 +49,7 @@ class RowParser {
       : file_(file), line_(line), cells_(cells), index_(index) {}
 
   bool empty(const char* column) const { return cell(column).empty(); }
+  bool has(const char* column) const { return index_.find(column) != index_.end(); }
 
   int64_t integer(const char* column, int64_t lo, int64_t hi) const {
     const std::string& s = cell(column);
@@ -161,6 +163,19 @@ bool StreamReader::next(StreamRow& out) {
     }
     r.pot_x = static_cast<uint16_t>(p.integer("pot_x", 0, 1023));
     r.pot_y = static_cast<uint16_t>(p.integer("pot_y", 0, 1023));
+    // 16 conversions of 10 bits: at most 16 x 1023.
+    if (p.has("pot_x_sum") != p.has("pot_y_sum")) p.fail(p.has("pot_x_sum") ? "pot_x_sum" : "pot_y_sum", "comes without its other axis");
+    if (p.has("pot_x_sum") && p.empty("pot_x_sum") != p.empty("pot_y_sum")) {
+      p.fail("pot_x_sum", "pot_x_sum and pot_y_sum are both given or both empty");
+    }
+    if (p.has("pot_x_sum") && !p.empty("pot_x_sum")) {
+      r.pot_x_sum = static_cast<uint16_t>(p.integer("pot_x_sum", 0, 16 * 1023));
+      r.pot_y_sum = static_cast<uint16_t>(p.integer("pot_y_sum", 0, 16 * 1023));
+    }
+    if (p.has("pot_missing") && !p.empty("pot_missing")) {
+      r.pot_missing = p.integer("pot_missing", 0, 1) == 1;
+      if (r.pot_missing && r.pot_x_sum) p.fail("pot_missing", "a row with no reading has no sums");
+    }
     r.true_heading = p.optional_real("true_heading");
     r.true_pitch = p.optional_real("true_pitch");
     r.true_roll = p.optional_real("true_roll");

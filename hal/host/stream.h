@@ -3,6 +3,12 @@
 // The header names the columns, in any order; unknown columns are ignored.
 // Required: t_ms, cmps_bearing, cmps_s1, cmps_s2, pot_x, pot_y.
 // Optional truth: true_heading, true_pitch, true_roll (degrees).
+// Optional pendulum sums (a recording, tools/log/log2stream.py):
+// pot_x_sum, pot_y_sum, the 16-conversion sums a reading taken during the
+// row gives (the ADC model plays conversions that add up to them), and
+// pot_missing, 1 when no reading completes during the row (the model's ADC
+// makes no conversion then). Without them each conversion reads pot_x,
+// pot_y.
 // A row holds from its t_ms until the next row's; times increase strictly. An empty cmps_* cell means
 // the module does not answer at that time.
 #pragma once
@@ -24,6 +30,8 @@ struct StreamRow {
   int16_t s2 = 0;
   uint16_t pot_x = 0;
   uint16_t pot_y = 0;
+  std::optional<uint16_t> pot_x_sum, pot_y_sum;  // empty: the conversions read pot_x, pot_y
+  bool pot_missing = false;
   std::optional<double> true_heading;
   std::optional<double> true_pitch;
   std::optional<double> true_roll;

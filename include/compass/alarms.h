@@ -27,15 +27,8 @@ const char* alarm_text(Alarm a);
 
 class AlarmSet {
  public:
-  void set(Alarm a, bool active, uint32_t now_ms) {
-    const uint8_t bit = mask(a);
-    if (((active_ & bit) != 0) != active) {
-      active_ = static_cast<uint8_t>(active ? active_ | bit : active_ & ~bit);
-      changed_ = static_cast<uint8_t>(changed_ | bit);
-      acknowledged_ = static_cast<uint8_t>(acknowledged_ & ~bit);  // a new condition
-      changed_ms_[static_cast<uint8_t>(a)] = now_ms;
-    }
-  }
+  // Out of line (alarms.cpp): the monitor sets each alarm every cycle.
+  void set(Alarm a, bool active, uint32_t now_ms);
   bool active(Alarm a) const { return (active_ & mask(a)) != 0; }
   uint8_t active_mask() const { return active_; }  // bit i: Alarm i
   bool acknowledged(Alarm a) const { return (acknowledged_ & mask(a)) != 0; }
@@ -104,10 +97,7 @@ class AlarmMonitor {
   static constexpr uint16_t kRailHighSum = 1020 * 16;    // ... or of 1023
 
   // True when the pot reading is at a rail: no tilt can be taken from it.
-  static bool at_rail(uint16_t x_sum, uint16_t y_sum) {
-    return x_sum <= kRailLowSum || y_sum <= kRailLowSum || x_sum >= kRailHighSum ||
-           y_sum >= kRailHighSum;
-  }
+  static bool at_rail(uint16_t x_sum, uint16_t y_sum);  // alarms.cpp
 
   // settings_unsaved: the defaults stand because storage held no valid
   // copy, and nothing has been saved since: the calibration alarm is on.

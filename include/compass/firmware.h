@@ -58,6 +58,7 @@ struct FirmwareState {
   // The board opens the line at the settings' BAUD at a start (restart);
   // a SET,BAUD waits for the next.
   uint16_t line_baud_ = 0;  // 4800 or 38400 (validate)
+  uint16_t raw_countdown_ = 0;  // cycles to the next $PKMZD (SENT,RAW)
   FirmwareCounters counters_{};
   port::FrontendReading last_front_{};
   Progress progress_{};
@@ -203,9 +204,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
 
  private:
   int16_t variation_in_use(uint32_t now) const {
-    const Variation::Value v = variation_.at(now, uint32_t{settings_.rmc_lapse_s} * 1000u,
-                                             settings_.manual_variation_set,
-                                             settings_.manual_variation_tenths);
+    const Variation::Value v = variation_.in_use(now, settings_);
     return v.valid ? v.tenths : int16_t{0};
   }
 
@@ -234,10 +233,11 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       if (sample_due_) take_sample();  // no background pass came between: none is lost
       last_front_ = front;
     }
-    const ShipSpeed::Value speed = speed_.at(now, uint32_t{settings_.speed_lapse_s} * 1000u);
+    const ShipSpeed::Value speed = speed_.in_use(now, settings_);
     const ChainInput in{now,           front_ok,      front.bearing_tenths, front.sensor1,
                         front.sensor2, pend_ok,       pend.x_sum,           pend.y_sum,
                         speed.valid ? speed.cm_s : uint16_t{0}};
+    raw_cycle(in, pend_fresh, speed);
     // A calibration swing takes a level sample every kCalibrationEvery
     // cycles (5 Hz at 50 Hz), and keeps the protection window open.
     if (calibration_.active()) {
@@ -265,12 +265,25 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     return out;
   }
 
+  // RAW, when due: what this cycle consumes, before it is consumed (a
+  // recording's replay gives the chain the same). A change of its period
+  // takes effect within the old one.
+  COMPASS_NOINLINE void raw_cycle(const ChainInput& in, bool pend_fresh, const ShipSpeed::Value& speed) {
+    if (settings_.raw_period_ms == 0 || raw_countdown_-- != 0) return;
+    raw_countdown_ = static_cast<uint16_t>(settings_.raw_period_ms / settings_.control_period_ms - 1u);
+    const Variation::Value v = variation_.in_use(in.t_ms, settings_);
+    const uint16_t words[8] = {counters_.cycles, in.bearing_tenths, static_cast<uint16_t>(in.sensor1),
+                               static_cast<uint16_t>(in.sensor2), in.pot_x_q4, in.pot_y_q4,
+                               ShipSpeed::cm_s_to_knots_x100(speed.cm_s), static_cast<uint16_t>(v.tenths)};
+    nmea::SentenceBuilder b;
+    build_raw(b, words, static_cast<uint8_t>((in.frontend_ok ? 0 : kRawNoFrontend) | (pend_fresh ? 0 : kRawNoPendulum) |
+                                             (speed.valid ? 0 : kRawNoSpeed) | (v.valid ? 0 : kRawNoVariation)));
+    queue(b);
+  }
+
   COMPASS_NOINLINE void emit(const ChainOutput& out, uint32_t now) {
     // The sentences go out in the cycle that computed them: no added latency.
-    outputs_.begin_cycle(out, settings_,
-                         variation_.at(now, uint32_t{settings_.rmc_lapse_s} * 1000u,
-                                       settings_.manual_variation_set,
-                                       settings_.manual_variation_tenths));
+    outputs_.begin_cycle(out, settings_, variation_.in_use(now, settings_));
     // A line kept waiting kHoldAfterCycles for the transmitter's room: the
     // cycles carry HDG alone until it is read (background).
     reply_wait_cycles_ = reply_waiting_ ? static_cast<uint8_t>(reply_wait_cycles_ + (reply_wait_cycles_ < 0xFF)) : 0;
@@ -422,14 +435,8 @@ class Firmware : private FirmwareSettings, private FirmwareState {
 
   COMPASS_NOINLINE void save_step() {
     if (!Store::step(store_)) return;
-    nmea::SentenceBuilder reply;
-    if (store_.failed) {
-      error_reply(reply, "SAVE", "STORAGE");
-    } else {
-      settings_defaulted_ = false;
-      ok_reply(reply, "SAVE");
-    }
-    queue(reply);
+    if (!store_.failed) settings_defaulted_ = false;
+    answer("SAVE", store_.failed ? "STORAGE" : nullptr);
   }
 
   // Reads and answers a line; what it asks for beyond that is returned, for
@@ -454,8 +461,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       return CommandAction::kNone;
     }
     if (n == port::kLineTooLong) {
-      error_reply(reply, "LINE", "TOOLONG");
-      queue(reply);
+      answer("LINE", "TOOLONG");
       return CommandAction::kNone;
     }
     const CommandAction a = handle_line(line, n, context, reply);
@@ -467,7 +473,6 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   }
 
   COMPASS_NOINLINE void act(CommandAction a) {
-    nmea::SentenceBuilder reply;
     switch (a) {
       case CommandAction::kSettingsChanged:
         chain_.configure(settings_);
@@ -485,24 +490,20 @@ class Firmware : private FirmwareSettings, private FirmwareState {
         }
         chain_.configure(settings_);
         outputs_.configure(settings_, line_baud_);
-        ok_reply(reply, "DEFAULTS");
-        queue(reply);
+        answer("DEFAULTS");
         break;
       case CommandAction::kCalibrationStart:
         start_calibration();
-        ok_reply(reply, "CAL");
-        queue(reply);
+        answer("CAL");
         break;
       case CommandAction::kCalibrationAbort:
         abort_calibration();
-        ok_reply(reply, "CAL");
-        queue(reply);
+        answer("CAL");
         break;
       case CommandAction::kCalibrationFinishFit:
       case CommandAction::kCalibrationFinishPaper:
         if (!calibration_.active()) {
-          error_reply(reply, "CAL", "NOTSTARTED");
-          queue(reply);
+          answer("CAL", "NOTSTARTED");
         } else {
           request_finish(a == CommandAction::kCalibrationFinishFit ? CalibrationMethod::kEllipseFit
                                                                    : CalibrationMethod::kPaperMinMax);
@@ -512,8 +513,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
         all_next_ = 1;
         break;
       case CommandAction::kReboot:
-        ok_reply(reply, "REBOOT");
-        queue(reply);
+        answer("REBOOT");
         reboot_pending_ = true;
         break;
       default:
@@ -536,6 +536,17 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     const int32_t vn = mul_shift<30>(fix.speed_cm_s, c.cos_q30);
     const int32_t ve = mul_shift<30>(fix.speed_cm_s, c.sin_q30);
     calibration_.add_fix(Storage{}, last_front_.sensor1, last_front_.sensor2, last_front_.bearing_tenths, vn, ve);
+  }
+
+  // $PKMZR,OK,<what>, or $PKMZR,ERR,<what>,<reason>, sent.
+  COMPASS_NOINLINE void answer(const char* what, const char* reason = nullptr) {
+    nmea::SentenceBuilder reply;
+    if (reason == nullptr) {
+      ok_reply(reply, what);
+    } else {
+      error_reply(reply, what, reason);
+    }
+    queue(reply);
   }
 
   static constexpr uint8_t kReplyRoom = nmea::kMaxSentenceLength;

@@ -27,6 +27,9 @@ class SentenceBuilder {
   void char_field(char c);
   // ",<value with at least `digits` digits, zero padded>", e.g. "001".
   void digits_field(uint32_t value, uint8_t digits);
+  // ",<value in `digits` upper-case hex digits>" (its low 4 x digits
+  // bits: "0E0F" for 3599, "FFCE" for -50) when known, else a null field.
+  void hex_or_null_field(bool known, uint16_t value, uint8_t digits = 4);
   // Appends `separator` and `value` zero padded to `digits`, within the
   // current field (the ".ss" of a time).
   void append_digits(char separator, uint32_t value, uint8_t digits);

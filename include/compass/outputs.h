@@ -45,7 +45,7 @@ class Outputs {
  private:
   enum Kind : uint8_t { kHdg = 0, kHdm, kHdt, kThs, kRot, kXdr, kKinds };
   static_assert(kKinds <= 8, "pending_ holds a bit a kind");
-  static_assert(kKinds == kSentenceKinds, "a period for each kind, in its order (settings.h)");
+  static_assert(kKinds == kSlotKinds, "a period for each kind, in its order (settings.h)");
   void update_rot(const ChainOutput& out, const Settings& s);
 
   uint16_t countdown_[kKinds] = {};

@@ -22,7 +22,7 @@ namespace compass {
 uint16_t crc16_ccitt(uint16_t crc, uint16_t word);
 
 // Bump when a field's meaning or unit changes without its layout changing.
-constexpr uint16_t kSettingsLayoutVersion = 3;
+constexpr uint16_t kSettingsLayoutVersion = 4;
 constexpr uint16_t kLayoutWord = static_cast<uint16_t>(0xC500u | kSettingsLayoutVersion);
 
 // Every field's offset and size, in order: the fingerprint covers them.
@@ -38,7 +38,7 @@ constexpr uint16_t kLayoutList[] = {
     offsetof(Settings, control_period_ms), offsetof(Settings, hdg_period_ms),
     offsetof(Settings, hdm_period_ms), offsetof(Settings, hdt_period_ms),
     offsetof(Settings, ths_period_ms), offsetof(Settings, rot_period_ms),
-    offsetof(Settings, xdr_period_ms), offsetof(Settings, rot_damping_ds),
+    offsetof(Settings, xdr_period_ms), offsetof(Settings, raw_period_ms), offsetof(Settings, rot_damping_ds),
     offsetof(Settings, manual_variation_set), offsetof(Settings, manual_variation_tenths),
     offsetof(Settings, rmc_lapse_s), offsetof(Settings, speed_lapse_s)};
 

@@ -52,6 +52,21 @@ bool build_xdr(nmea::SentenceBuilder& b, bool valid, int32_t pitch_tenths, int32
 // TXT - text transmission, one sentence of one:  $HCTXT,01,01,01,c--c*hh
 // The text is `text`, then `word` after a space if one is given.
 bool build_txt(nmea::SentenceBuilder& b, const char* text, const char* word = nullptr);
+// $PKMZD - what a control cycle consumed, for a recording (log2stream):
+//   $PKMZD,<seq>,<bearing>,<s1>,<s2>,<x_sum>,<y_sum>,<flags>,<speed>,<variation>*hh
+// Every field a hex word of 4 digits (flags one digit), so that a line is
+// 53 bytes at most and one every 20 ms fits a 38400-baud line beside the
+// default sentences (settings.cpp). seq: the cycle counter, wrapping;
+// bearing (tenths), s1, s2: the module's words as read, null when the
+// read failed; x_sum, y_sum: the pendulum's 16-sample sums, null when no
+// reading came; flags: 1 the read failed, 2 no pendulum reading; speed in
+// use, hundredths of a knot; variation in use, tenths of a degree,
+// easterly +, as a 16-bit two's complement; each null when none. A
+// pendulum reading at a rail is a reading.
+// `words` in the sentence's order (seq, bearing, s1, s2, x_sum, y_sum,
+// speed, variation), `missing` the RawMissing bits of those not known.
+enum RawMissing : uint8_t { kRawNoFrontend = 1, kRawNoPendulum = 2, kRawNoSpeed = 4, kRawNoVariation = 8 };
+bool build_raw(nmea::SentenceBuilder& b, const uint16_t words[8], uint8_t missing);
 
 // The longest each can be, for the bandwidth check: every field at its
 // widest ("359.9", a deviation of "45.0", a variation of "180.0", a rate of
@@ -63,5 +78,6 @@ constexpr uint8_t kMaxThsLength = 19;
 constexpr uint8_t kMaxRotLength = 21;
 constexpr uint8_t kMaxAlrLength = 44;
 constexpr uint8_t kMaxXdrLength = 41;
+constexpr uint8_t kMaxRawLength = 53;
 
 }  // namespace compass

@@ -21,7 +21,7 @@ enum class Selector : uint8_t {
   kAxisXY,    // X | Y
   kAxisXYZ,   // X | Y | Z
   kFilter,    // POT | HDG | VPOT | VHDG
-  kSentence,  // HDG | HDM | HDT | THS | ROT | XDR
+  kSentence,  // HDG | HDM | HDT | THS | ROT | XDR | RAW
   kPendulum,  // FN | ZETA
   kIndex36,   // 0 .. 35
 };
@@ -92,6 +92,10 @@ FieldSpan field_span(const SettingRow& row, uint8_t which);
 // The name of the row whose field validate() refused (SETTINGS for one no
 // row names), for the error reply.
 const char* refused_setting_name(SettingsError e);
+// The first field, in the table's order, outside the range its row's SET
+// holds a value to (lo..hi), as the first SettingsError naming that row;
+// kNone when every one is inside (validate asks it first).
+SettingsError range_error(const Settings& s);
 
 // DEFAULTS: the factory settings, keeping the installation rows of `s`.
 void restore_processing_defaults(Settings& s);

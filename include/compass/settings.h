@@ -49,6 +49,7 @@ struct Settings {
   uint16_t ths_period_ms;
   uint16_t rot_period_ms;
   uint16_t xdr_period_ms;
+  uint16_t raw_period_ms;           // $PKMZD, what each cycle consumed (a recording)
   uint16_t rot_damping_ds;          // ROTDAMP, tenths of a second
   bool manual_variation_set;
   int16_t manual_variation_tenths;  // VAR by hand, easterly +
@@ -86,12 +87,15 @@ constexpr uint16_t kMaxRotDampingDs = 600;   // ... 60 s
 //
 // The pendulum's defaults, 1.50 Hz and 0.40, stand until the ALPS
 // pendulum's own are measured (README, "Commissioning").
-// The six sentences' periods, in the order HDG, HDM, HDT, THS, ROT, XDR
-// (Outputs' kinds): consecutive fields, taken as an array.
-constexpr uint8_t kSentenceKinds = 6;
-static_assert(offsetof(Settings, xdr_period_ms) - offsetof(Settings, hdg_period_ms) ==
+// The seven sentences' periods, in the order HDG, HDM, HDT, THS, ROT, XDR
+// (Outputs' kinds, HDG and the slots' five) and RAW (the firmware's own,
+// in its cycle's frame like HDG): consecutive fields, taken as an array.
+constexpr uint8_t kSentenceKinds = 7;
+constexpr uint8_t kSlotKinds = 6;   // HDG and the five that go out in slots
+constexpr uint8_t kRawKind = 6;
+static_assert(offsetof(Settings, raw_period_ms) - offsetof(Settings, hdg_period_ms) ==
                   (kSentenceKinds - 1) * sizeof(uint16_t),
-              "HDG, HDM, HDT, THS, ROT and XDR's periods follow one another");
+              "HDG, HDM, HDT, THS, ROT, XDR and RAW's periods follow one another");
 inline const uint16_t* sentence_periods(const Settings& s) { return &s.hdg_period_ms; }
 
 constexpr Settings make_default_settings() {
@@ -118,6 +122,7 @@ constexpr Settings make_default_settings() {
   s.ths_period_ms = 1000;
   s.rot_period_ms = 2000;
   s.xdr_period_ms = 0;
+  s.raw_period_ms = 0;
   s.rot_damping_ds = 10;
   s.manual_variation_set = false;
   s.manual_variation_tenths = 0;

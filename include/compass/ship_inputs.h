@@ -10,6 +10,8 @@
 
 namespace compass {
 
+struct Settings;
+
 // Variation from the GNSS's RMC, which lapses when no new RMC arrives in
 // time, falling back to the value set by hand, if there is one.
 class Variation {
@@ -33,6 +35,9 @@ class Variation {
     if (manual_set) return Value{true, false, manual_tenths, Source::kHand};
     return Value{false, false, 0, Source::kNone};
   }
+  // at() under the settings' RMCLAPSE and VAR; out of line, for the
+  // places that ask it (ship_sentences.cpp).
+  Value in_use(uint32_t now_ms, const Settings& s) const;
 
  private:
   int16_t rmc_tenths_ = 0;
@@ -52,7 +57,7 @@ class ShipSpeed {
     uint16_t cm_s;
     Source source;
   };
-  static constexpr uint16_t kMaxTenthsKnot = 600;  // 60 kn
+  static constexpr uint16_t kMaxKnotsX100 = 6000;  // 60 kn
 
   void through_water(uint16_t cm_s, uint32_t now_ms) {
     stw_ = cm_s;
@@ -64,8 +69,10 @@ class ShipSpeed {
     sog_ms_ = now_ms;
     sog_source_ = source;
   }
-  void by_hand(uint16_t tenths_knot) {
-    hand_ = knots_to_cm_s(tenths_knot);
+  // In hundredths of a knot, as the sentences give it: a speed a
+  // recording carries ($PKMZD) is set again exactly (log2stream).
+  void by_hand(uint16_t knots_x100) {
+    hand_ = knots_x100_to_cm_s(knots_x100);
     hand_set_ = true;
   }
   void automatic() { hand_set_ = false; }
@@ -79,18 +86,22 @@ class ShipSpeed {
     }
     return Value{false, 0, Source::kNone};
   }
+  // at() under the settings' SPEEDLAPSE; out of line (ship_sentences.cpp).
+  Value in_use(uint32_t now_ms, const Settings& s) const;
 
   // 1 kn = 1852 m / 3600 s = 51.444 cm/s; a speed is given in hundredths
   // of a knot by the sentences (up to 60 kn: 6000 x 5144 < 2^25).
   static uint16_t knots_x100_to_cm_s(int32_t knots_x100) {
     return static_cast<uint16_t>((static_cast<uint32_t>(knots_x100) * 5144u + 5000u) / 10000u);
   }
-  static uint16_t knots_to_cm_s(uint16_t tenths_knot) {
-    return knots_x100_to_cm_s(int32_t{tenths_knot} * 10);
-  }
   // cm/s back to tenths of a knot, for GET.
   static uint16_t cm_s_to_tenths_knot(uint16_t cm_s) {
     return static_cast<uint16_t>((uint32_t{cm_s} * 1000u + 2572u) / 5144u);
+  }
+  // ... and to hundredths, for $PKMZD: within 0.26 cm/s (half a
+  // hundredth), so that knots_x100_to_cm_s gives the speed back.
+  static uint16_t cm_s_to_knots_x100(uint16_t cm_s) {
+    return static_cast<uint16_t>((uint32_t{cm_s} * 10000u + 2572u) / 5144u);
   }
 
  private:

@@ -5,6 +5,6 @@
 
 namespace compass {
 
-constexpr char kFirmwareVersion[] = "0.9.0";
+constexpr char kFirmwareVersion[] = "0.10.0";
 
 }  // namespace compass

@@ -36,6 +36,9 @@ TEST(Settings, EverySetFitsItsUndo) {
   }
 }
 
+// A field outside its row's range (the command table's lo..hi) is refused as
+// the first SettingsError naming that row: POTREF's and POTGAIN's axes
+// share theirs, as FILTER's four fields do; the name replied is the row's.
 TEST(Settings, EachOutOfRangeFieldIsNamed) {
   auto bad = [](auto mutate) {
     Settings s = kDefaultSettings;
@@ -45,14 +48,20 @@ TEST(Settings, EachOutOfRangeFieldIsNamed) {
   EXPECT_EQ(bad([](Settings& s) { s.mode = static_cast<HeadingMode>(9); }), SettingsError::kMode);
   EXPECT_EQ(bad([](Settings& s) { s.pitch.level_counts = 1024; }), SettingsError::kPitchLevel);
   EXPECT_EQ(bad([](Settings& s) { s.pitch.gain_counts_per_deg_x10 = 0; }), SettingsError::kPitchGain);
-  EXPECT_EQ(bad([](Settings& s) { s.roll.level_counts = 5000; }), SettingsError::kRollLevel);
-  EXPECT_EQ(bad([](Settings& s) { s.roll.gain_counts_per_deg_x10 = 2001; }), SettingsError::kRollGain);
+  EXPECT_EQ(bad([](Settings& s) { s.roll.level_counts = 5000; }), SettingsError::kPitchLevel);
+  EXPECT_EQ(bad([](Settings& s) { s.roll.gain_counts_per_deg_x10 = 2001; }), SettingsError::kPitchGain);
+  EXPECT_EQ(bad([](Settings& s) { s.roll.gain_counts_per_deg_x10 = -3; }), SettingsError::kRollGain);
   EXPECT_EQ(bad([](Settings& s) { s.pot_filter_shift = 9; }), SettingsError::kPotFilter);
-  EXPECT_EQ(bad([](Settings& s) { s.heading_filter_shift = 9; }), SettingsError::kHeadingFilter);
+  EXPECT_EQ(bad([](Settings& s) { s.heading_filter_shift = 9; }), SettingsError::kPotFilter);
   EXPECT_EQ(bad([](Settings& s) { s.control_period_ms = 0; }), SettingsError::kControlPeriod);
   EXPECT_EQ(bad([](Settings& s) { s.hdg_period_ms = 30; }), SettingsError::kHdgPeriod);
   EXPECT_EQ(bad([](Settings& s) { s.hdg_period_ms = 110; }), SettingsError::kHdgPeriod);
-  EXPECT_EQ(bad([](Settings& s) { s.vector_pot_filter_shift = 9; }), SettingsError::kVectorPotFilter);
+  EXPECT_EQ(bad([](Settings& s) { s.vector_pot_filter_shift = 9; }), SettingsError::kPotFilter);
+  EXPECT_EQ(bad([](Settings& s) { s.raw_period_ms = 60020; }), SettingsError::kHdgPeriod);  // SENT's range
+  EXPECT_EQ(bad([](Settings& s) { s.raw_period_ms = 30; }), SettingsError::kSentencePeriod);
+  EXPECT_EQ(bad([](Settings& s) { s.deviation_tenths[35] = 451; }), SettingsError::kDeviation);
+  EXPECT_EQ(bad([](Settings& s) { s.arm_dm[2] = -501; }), SettingsError::kArm);
+  EXPECT_EQ(bad([](Settings& s) { s.speed_lapse_s = 0; }), SettingsError::kSpeedLapse);
   EXPECT_EQ(bad([](Settings& s) { s.vector_heading_shift = 0; }), SettingsError::kVectorHeadingFilter);
   EXPECT_EQ(bad([](Settings& s) { s.dip_cdeg = 8001; }), SettingsError::kDip);
   EXPECT_EQ(bad([](Settings& s) { s.dip_cdeg = -8001; }), SettingsError::kDip);

@@ -30,7 +30,7 @@ inline bool same_settings(const compass::Settings& a, const compass::Settings& b
          a.vector_heading_shift == b.vector_heading_shift && a.control_period_ms == b.control_period_ms &&
          a.hdg_period_ms == b.hdg_period_ms && a.hdm_period_ms == b.hdm_period_ms &&
          a.hdt_period_ms == b.hdt_period_ms && a.ths_period_ms == b.ths_period_ms &&
-         a.rot_period_ms == b.rot_period_ms && a.xdr_period_ms == b.xdr_period_ms &&
+         a.rot_period_ms == b.rot_period_ms && a.xdr_period_ms == b.xdr_period_ms && a.raw_period_ms == b.raw_period_ms &&
          a.rot_damping_ds == b.rot_damping_ds && a.manual_variation_set == b.manual_variation_set &&
          a.manual_variation_tenths == b.manual_variation_tenths && a.rmc_lapse_s == b.rmc_lapse_s &&
          a.speed_lapse_s == b.speed_lapse_s;

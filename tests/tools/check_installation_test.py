@@ -113,6 +113,50 @@ class AtSea(unittest.TestCase):
         self.assertEqual(rc, 1)
         self.assertAlmostEqual(parabola, 8.0, delta=0.5)
 
+    def test_a_recording_of_the_leg_checked_by_compass_tool(self):
+        # The unit: the firmware on the register model (compass-replay) on
+        # this leg, RAW every 20 ms at 38400 baud, its GET,ALL at the end
+        # for its backup; its line is the recording.
+        unit_rx = os.path.join(self.dir.name, "unit.rx.csv")
+        with open(self.rx) as f:
+            rows = f.read().splitlines()[1:]
+        rows.append(f"226000,{ci.sentence('PKMZC,UNLOCK')}")
+        rows.append(f"226000,{ci.sentence('PKMZC,GET,ALL')}")
+        rows.sort(key=lambda r: int(r.split(",", 1)[0]))
+        rows.insert(next(i for i, r in enumerate(rows) if "UNLOCK" in r) + 1,
+                    rows[next(i for i, r in enumerate(rows) if "UNLOCK" in r)].split(",", 1)[0] + ","
+                    + ci.sentence("PKMZC,SET,SENT,RAW,20"))
+        with open(unit_rx, "w") as f:
+            f.write("t_ms,line\n" + "\n".join(rows) + "\n")
+        unit = subprocess.run([REPLAY, "--baud", "38400", "--dip", "53", "--calibrate-first-ms", "90000",
+                               "--rx", unit_rx, self.stream], capture_output=True, text=True)
+        self.assertEqual(unit.returncode, 0, unit.stderr)
+        log = os.path.join(self.dir.name, "leg.log")
+        with open(log, "w") as f:
+            f.write(unit.stdout)
+        answers, inside = [], False
+        for line in unit.stdout.splitlines():
+            body = line[1:].split("*")[0]
+            if body == "PKMZR,OK,ALL":
+                break
+            if body.startswith("PKMZR,MODE,"):
+                inside = True
+            if inside and body.startswith("PKMZR,") and not body.startswith(("PKMZR,OK,", "PKMZR,CAL,")):
+                answers.append(body[len("PKMZR,"):])
+        self.assertEqual(len(answers), 65)
+        backup = os.path.join(self.dir.name, "leg.json")
+        with open(backup, "w") as f:
+            import json
+            json.dump({"firmware": "test", "layout": 4, "answers": answers}, f)
+        p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "compass-tool"), "--port", "/dev/null",
+                            "check-install", log, "--setting", "ARM,Z", "--values", "6:10:1", "--backup", backup,
+                            "--from-s", "30", "--replay", REPLAY], capture_output=True, text=True)
+        print(p.stdout, end="")
+        self.assertIn("ARM,Z as installed: 8.0", p.stdout)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        least = next(l for l in p.stdout.splitlines() if l.startswith("least:"))
+        self.assertAlmostEqual(float(least.split("parabola ")[1].split(")")[0]), 8.0, delta=0.5)
+
     def test_a_value_the_firmware_refuses_is_an_error(self):
         # ARM is +/-50.0 m: 60 would leave the told 8 m in place and score it twice.
         p = self.run_tool(self.rx, "8,60")

@@ -48,8 +48,8 @@ def firmware_errors():
         raise AssertionError(f"only {len(calls)} error_reply calls found: the pattern no longer matches the code")
     for field, reason in calls:
         field, reason = field.strip(), " ".join(reason.split())
-        if field.startswith("const "):
-            continue  # the declaration
+        if field.startswith("const ") or (field, reason) == ("what", "reason"):
+            continue  # the declaration; the firmware's answer(), whose calls follow
         if field.startswith('"'):
             fields = [field.strip('"')]
         elif field.startswith("selector_error("):
@@ -65,6 +65,9 @@ def firmware_errors():
         else:
             raise AssertionError(f"error_reply with a reason the test cannot read: {reason}")
         errors.update(f"{f},{r}" for f in fields for r in reasons)
+    # The firmware's answer(what, reason): an ERR reply when it has a reason.
+    for field, reason in re.findall(r'\banswer\(\s*"([A-Z]+)"\s*,\s*((?:[^()]|\([^()]*\))+?)\)\s*;', text):
+        errors.update(f"{field},{r}" for r in re.findall(r'"([A-Z]+)"', reason))
     return errors
 
 

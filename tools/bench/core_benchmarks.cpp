@@ -139,6 +139,17 @@ void BM_BuildHdg(benchmark::State& s) {
 }
 BENCHMARK(BM_BuildHdg);
 
+// RAW (SENT,RAW) every field present: 53 bytes against HDG's 20 above.
+void BM_BuildRaw(benchmark::State& s) {
+  compass::nmea::SentenceBuilder b;
+  uint16_t w[8] = {1, 3599, 0xFFCE, 1120, 7872, 7856, 1234, 0xFFE0};
+  for (auto _ : s) {
+    ++w[0];
+    benchmark::DoNotOptimize(compass::build_raw(b, w, 0));
+  }
+}
+BENCHMARK(BM_BuildRaw);
+
 // Worst-case errors against double precision, printed before the timings:
 // atan2 over a 16-bit grid and random 32-bit inputs, sine and cosine over
 // every millidegree of a turn.

@@ -420,6 +420,10 @@ def measure(tools, level, work):
         "constructors": ctors,
         "undefined": undefined,
         "functions": functions,
+        # The raw sentence's own functions ($PKMZD: the cycle's RAW, its
+        # layout, the hex field), for the Budgets table's row of its cost.
+        "raw_sentence_words": {name: w for name, (w, _) in functions.items()
+                               if any(k in name for k in ("9raw_cycle", "9build_raw", "17hex_or_null_field"))},
         "map": mapfile,
         "link_inputs": inputs,
     }

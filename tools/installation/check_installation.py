@@ -3,7 +3,7 @@
 
     check_installation.py --rx RX.csv --setting ARM,Z --values 6:10:0.5 STREAM.csv
                           [--from-s S] [--dip DEG] [--calibrate-first-ms N]
-                          [--sensor-cal O1,O2,G11,G21,G22] [--replay BIN] [--margin PCT]
+                          [--sensor-cal O1,O2,G11,G21,G22] [--backup FILE] [--replay BIN] [--margin PCT]
 
 A wrong lever arm or pendulum model leaves an error in the heading at the
 roll's and pitch's frequencies, which a ship holding its course does not
@@ -140,7 +140,9 @@ def replay(args, rows, value, decimals, workdir):
     trace = os.path.join(workdir, f"trace_{value}.csv")
     with open(rx, "w") as f:
         f.write("t_ms,line\n" + "".join(f"{t},{l}\n" for t, l in rx_rows))
-    cmd = [args.replay, "--mode", "vector", "--trace", trace, "--rx", rx]
+    # A unit's own settings (compass-tool check-install), else vector mode's defaults.
+    cmd = [args.replay] + (["--backup", args.backup] if args.backup else ["--mode", "vector"])
+    cmd += ["--trace", trace, "--rx", rx]
     if args.dip is not None:
         cmd += ["--dip", str(args.dip)]
     if args.calibrate_first_ms is not None:
@@ -189,6 +191,7 @@ def main(argv):
     ap.add_argument("--dip", type=float)
     ap.add_argument("--calibrate-first-ms", type=int)
     ap.add_argument("--sensor-cal")
+    ap.add_argument("--backup", help="boot the replays from this settings backup (compass-tool backup)")
     ap.add_argument("--margin", type=float, default=10.0, help="per cent above the least that still passes")
     ap.add_argument("--replay", default=os.environ.get("COMPASS_REPLAY",
                                                       os.path.join(ROOT, "build", "host", "bin", "compass-replay")))

@@ -4,11 +4,12 @@
 // what arrives enters the receive line in order, at the line's baud. The
 // stream is played from its start and held at its last row.
 //
-//   compass-live (--device PATH | --pty) [--mode paper|raw|vector] [--seconds N]
+//   compass-live (--device PATH | --pty [--power-on-open]) [--mode paper|raw|vector] [--seconds N]
 //                [--eeprom FILE] [--rx FILE] STREAM.csv
 //
 // --pty makes a pseudo-terminal and prints its path ("compass-live: pty
-// /dev/pts/N") for a terminal or gpsd to open. --eeprom keeps the data
+// /dev/pts/N") for a terminal or gpsd to open; with --power-on-open the
+// part is powered (and the stream starts) when the first reader opens it. --eeprom keeps the data
 // EEPROM in FILE between runs (written whenever a save changes it, and at
 // exit; an absent FILE is an erased part, fresh from the factory), and
 // --mode is not used (SET,MODE is); without it, --mode's settings are the
@@ -25,6 +26,7 @@
 // the device is part-way through a line waits for its end (or for a second
 // without a byte from it).
 #include <fcntl.h>
+#include <poll.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -51,7 +53,7 @@ volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
 constexpr const char* kUsage =
-    "usage: compass-live (--device PATH | --pty) [--mode paper|raw|vector] [--seconds N]\n"
+    "usage: compass-live (--device PATH | --pty [--power-on-open]) [--mode paper|raw|vector] [--seconds N]\n"
     "                    [--eeprom FILE] [--rx FILE] STREAM.csv\n";
 
 constexpr const char* kHelp =
@@ -62,6 +64,7 @@ constexpr const char* kHelp =
     "\n"
     "  --device PATH   a serial device or an existing pty\n"
     "  --pty           make a pseudo-terminal and print its path\n"
+    "  --power-on-open with --pty: power the part when a reader opens it\n"
     "  --mode M        paper, raw or vector, when there is no --eeprom\n"
     "  --seconds N     run this long; 0 runs until Ctrl-C (default 30)\n"
     "  --eeprom FILE   keep the data EEPROM in FILE (absent: a blank unit)\n"
@@ -111,7 +114,7 @@ int open_pty(std::string& path) {
 
 int main(int argc, char** argv) {
   std::string device, stream_path, eeprom_path, rx_path;
-  bool pty = false;
+  bool pty = false, power_on_open = false;
   compass::Settings settings = compass::kDefaultSettings;
   double seconds = 30;
   for (int i = 1; i < argc; ++i) {
@@ -121,6 +124,8 @@ int main(int argc, char** argv) {
       device = argv[++i];
     } else if (a == "--pty") {
       pty = true;
+    } else if (a == "--power-on-open") {
+      power_on_open = true;
     } else if (a == "--seconds" && has_value) {
       char* end = nullptr;
       seconds = std::strtod(argv[++i], &end);
@@ -208,6 +213,21 @@ int main(int argc, char** argv) {
   host::VectorRows source(rows);
   host::StreamPlayer player(source);
   player.attach(mcu);
+  // --power-on-open: the part is powered when a reader opens the pty, as
+  // a unit switched on with its logger attached, so that nothing it sends
+  // from its first cycle on is lost.
+  if (power_on_open) {
+    // The master reports a hang-up while no slave end is open only once
+    // one has been: this open and close makes it so.
+    const int slave = open(device.c_str(), O_RDWR | O_NOCTTY);
+    if (slave >= 0) close(slave);
+    pollfd p{fd, POLLIN, 0};
+    for (;;) {
+      p.revents = 0;
+      (void)poll(&p, 1, 50);
+      if ((p.revents & POLLHUP) == 0 || g_stop) break;  // a slave end is open
+    }
+  }
   // As the part powers up (main.cpp, Board::start): the settings stored in
   // the EEPROM, or the defaults, with the calibration alarm, when it holds
   // none valid.

@@ -40,6 +40,7 @@
 #include <string>
 
 #include "compass/settings.h"
+#include "backup.h"
 #include "replay.h"
 #include "stream.h"
 
@@ -49,7 +50,9 @@ constexpr const char* kUsage =
     "usage: compass-replay [--mode paper|raw|vector] [--dip DEG] [--trace FILE]\n"
     "                      [--calibrate-first-ms N [--calibration fit|paper]]\n"
     "                      [--sensor-cal O1,O2,G11,G21,G22] [--baud 4800|38400]\n"
-    "                      [--rx FILE] STREAM.csv\n";
+    "                      [--rx FILE] [--backup FILE.json] STREAM.csv\n"
+    "--backup boots from the settings of a backup (compass-tool backup), saved\n"
+    "to the model's EEPROM; the options before it are replaced, after it applied.\n";
 
 bool parse_number(const std::string& s, double lo, double hi, double& out) {
   char* end = nullptr;
@@ -124,7 +127,21 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
-    if (arg == "--mode" && has_value) {
+    if (arg == "--backup" && has_value) {
+      const std::string path = argv[++i];
+      try {
+        const host::Backup backup = host::read_backup(path);  // its errors name the file
+        try {
+          settings = host::settings_from_backup(backup);
+        } catch (const std::runtime_error& e) {
+          throw std::runtime_error(path + ": " + e.what());
+        }
+      } catch (const std::runtime_error& e) {
+        std::cerr << "compass-replay: " << e.what() << "\n";
+        return 2;
+      }
+      options.baud = settings.baud;
+    } else if (arg == "--mode" && has_value) {
       const std::string mode = argv[++i];
       if (mode == "paper") {
         settings.mode = compass::HeadingMode::kPaper;

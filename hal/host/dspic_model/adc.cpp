@@ -16,6 +16,7 @@ Adc::Adc(RegisterFile& regs, Scheduler& clock, InterruptController& irq)
 void Adc::reset() {
   index_ = scan_pos_ = 0;
   analog = nullptr;
+  converts = nullptr;
 }
 
 void Adc::write(uint16_t address, uint16_t value) {
@@ -32,6 +33,7 @@ void Adc::convert() {
   const uint16_t con1 = regs_.at(sfr::ADCON1);
   const bool timer3_triggered = ((con1 >> bit::SSRC) & 7u) == 2u;
   if (!has(con1, bit::ADON) || !timer3_triggered || !has(con1, bit::ASAM)) return;
+  if (converts && !converts(clock_.now)) return;
   const uint16_t con2 = regs_.at(sfr::ADCON2);
   uint8_t channel = static_cast<uint8_t>(regs_.at(sfr::ADCHS) & 0x0Fu);
   if (has(con2, bit::CSCNA)) {

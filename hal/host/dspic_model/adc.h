@@ -17,6 +17,9 @@ class Adc : public Peripheral {
   Adc(RegisterFile& regs, Scheduler& clock, InterruptController& irq);
   void reset();
   std::function<uint16_t(uint8_t channel, uint64_t cycle)> analog;  // 0..1023
+  // False: Timer3's trigger starts no conversion then (a recording's
+  // missing reading); the block in progress waits, whole, for the next.
+  std::function<bool(uint64_t cycle)> converts;
   void convert();  // one conversion, if the ADC is on and Timer3-triggered
 
   uint16_t peek(uint16_t address) const override { return regs_.at(address); }

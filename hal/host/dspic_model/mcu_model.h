@@ -89,6 +89,7 @@ class Mcu {
   // ---- The world
   Cmps03Slave slave;
   std::function<uint16_t(uint8_t channel, uint64_t cycle)>& analog = adc_.analog;
+  std::function<bool(uint64_t cycle)>& adc_converts = adc_.converts;
 
  private:
   I2cMaster i2c_{regs_, clock_, irq_, slave};
