@@ -192,6 +192,14 @@ class OnCompassLive(LiveUnit):
         self.assertEqual(p.returncode, 4, p.stderr)
         self.assertIn("$PKMZR,ERR,NAME,UNKNOWN*", p.stderr)
 
+    def test_5_record_at_4800_baud_says_what_it_needs(self):
+        log = os.path.join(self.dir.name, "slow.log")
+        p = tool("--port", self.pty, "record", log, "--seconds", "2")
+        self.assertEqual(p.returncode, 4, p.stdout + p.stderr)
+        self.assertIn("a recording needs 38400 baud", p.stderr)
+        p = tool("--port", self.pty, "send", "PKMZC,GET,SENT,RAW")
+        self.assertIn("$PKMZR,SENT,RAW,0*", p.stdout)  # as it was
+
 
 class Pendulum(LiveUnit):
     """A bench unit: level, still, its pendulum held 10 deg off in roll and

@@ -13,8 +13,9 @@ unit's backup and replaying it; the unit's HDG lines against the replay's.
   printed: README, "Recording a voyage");
 - record sets RAW when it is off and puts it back;
 - bad input: lost lines (reported, a null heading there, no longer byte for
-  byte), a garbled line (exit 2, FILE:LINE), a reference HDT (the true
-  heading), a backup of another layout (refused by compass-replay).
+  byte), a garbled line (exit 2, FILE:LINE), a gyro's HDT merged by the
+  logger (the stream's magnetic truth, scored by score.py as against the
+  truth itself), a backup of another layout (refused by compass-replay).
 """
 import os
 import re
@@ -29,6 +30,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 TOOL = os.path.join(ROOT, "tools", "compass-tool")
 LOG2STREAM = os.path.join(ROOT, "tools", "log", "log2stream.py")
 COMPARE = os.path.join(ROOT, "tools", "log", "compare_hdg.py")
+SCORE = os.path.join(ROOT, "tools", "log", "score.py")
 
 LIVE, REPLAY, DATA = sys.argv[1:4] if len(sys.argv) >= 4 else (
     os.path.join(ROOT, "build/host/bin/compass-live"), os.path.join(ROOT, "build/host/bin/compass-replay"),
@@ -168,6 +170,13 @@ class Recording(unittest.TestCase):
             self.assertIn("RAW every 20 ms (it was 0)", p.stderr)
             p = tool("--port", u.pty, "--baud", "38400", "send", "PKMZC,GET,SENT,RAW")
             self.assertIn("$PKMZR,SENT,RAW,0*", p.stdout)
+            # check-install takes the installed settings from the unit itself
+            # (a 32 s recording is too short for a whole 30 s window of its
+            # scoring: Installation.CheckFindsTheArmHeight scores a leg).
+            p = tool("--port", u.pty, "--baud", "38400", "check-install", self.log, "--setting", "ARM,Z",
+                     "--values", "7:9:1", "--replay", REPLAY)
+            self.assertIn("ARM,Z as installed: 8.0", p.stdout)
+            self.assertIn("3 of 3 replays done", p.stderr)
         finally:
             u.stop()
 
@@ -216,17 +225,55 @@ class Recording(unittest.TestCase):
         self.assertEqual(run(sys.executable, LOG2STREAM, self.log, out_stamped).returncode, 0)
         with open(out_bare) as a, open(out_stamped) as b:
             self.assertEqual(a.read(), b.read())  # the times are seq's, not the stamps'
-        # A gyrocompass's HDT merged at 10 s by the logger's clock.
-        stamp = int(rows[0].split(",")[0]) + 10000
+        # A gyrocompass's HDT, merged by the logger with its stamps: the
+        # stream's own truth (magnetic) plus the variation the unit had in
+        # use, each cycle, stamped as the RAW line of its cycle.
+        import csv
+        with open(SEA) as f:
+            truth = {int(r["t_ms"]): float(r["true_heading"]) for r in csv.DictReader(f)}
+        merged_rows = []
+        for r in rows:
+            merged_rows.append(r)
+            stamp, line = r.split(",", 1)
+            if not line.startswith("$PKMZD,"):
+                continue
+            f = line.split("*")[0].split(",")
+            t = (int(f[1], 16) - 1) * 20
+            if not f[9] or t not in truth:
+                continue
+            var = int(f[9], 16)
+            var = (var - 0x10000 if var >= 0x8000 else var) / 10.0
+            merged_rows.append(f"{stamp},{sentence(f'HEHDT,{(truth[t] + var) % 360:.1f},T')}")
         merged = os.path.join(self.dir.name, "merged.log")
         with open(merged, "w") as f:
-            f.write("t_ms,line\n" + "\n".join(rows) + f"\n{stamp},{sentence('HEHDT,123.4,T')}\n")
+            f.write("t_ms,line\n" + "\n".join(merged_rows) + "\n")
         out, _, _ = self.convert_and_replay(merged, "merged")
         with open(out) as f:
-            truth = [l.split(",")[9] for l in f.read().splitlines()[1:]]
-        self.assertEqual(truth[0], "")
-        self.assertEqual(truth[-1], "123.400")
-        self.assertEqual(len([t for t in truth if t]), len(truth) - truth.index("123.400"))
+            got = {int(r["t_ms"]): r["true_heading"] for r in csv.DictReader(f)}
+        # Before the first RMC there is no variation: no magnetic truth.
+        self.assertEqual(got[1000], "")
+        # After it, the reference made magnetic again is the stream's truth
+        # (to its 0.1 deg resolution).
+        for t in range(5000, 30000, 1000):
+            held = abs((truth[t] - truth[t - 20] + 540) % 360 - 180)  # a logger's stamp a cycle late
+            self.assertAlmostEqual((float(got[t]) - truth[t] + 540) % 360 - 180, 0.0, delta=0.11 + held)
+        # score.py against it, and the same errors against the truth itself.
+        trace = os.path.join(self.dir.name, "merged.trace.csv")
+        r = run(REPLAY, "--backup", self.backup, "--rx", out[:-4] + ".rx.csv", "--trace", trace, out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        sc = run(sys.executable, SCORE, out, trace, "--from-s", "5")
+        print(sc.stdout)
+        self.assertEqual(sc.returncode, 0, sc.stderr)
+        m = re.search(r"RMS ([\d.]+) deg", sc.stdout)
+        errs = []
+        with open(trace) as f:
+            for row in csv.DictReader(f):
+                t = int(row["t_ms"])
+                if t >= 5000 and row["magnetic_deg"] and t in truth:
+                    errs.append((float(row["magnetic_deg"]) - truth[t] + 540) % 360 - 180)
+        mean = sum(errs) / len(errs)
+        rms = (sum((e - mean) ** 2 for e in errs) / len(errs)) ** 0.5
+        self.assertAlmostEqual(float(m.group(1)), rms, delta=0.15)
 
     def test_8_a_backup_of_another_layout_is_refused_by_the_replay(self):
         import json

@@ -12,7 +12,9 @@ control cycle consumed; from them it writes
                at (seq - 1) x the control period, with the module's words
                as read and the pendulum's sums (pot_x_sum, pot_y_sum,
                pot_missing), and true_heading from a reference HDT logged
-               beside the unit (any talker but HC), else empty;
+               beside the unit (any talker but HC), made magnetic by the
+               variation the unit had in use (the generator's convention:
+               tools/log/score.py scores against it), else empty;
   OUT.rx.csv   the --rx file: the speed and variation the unit had in use,
                set again at the cycle they changed (SET,SPEED with the
                hundredths RAW carries; an RMC with only the variation,
@@ -190,6 +192,7 @@ def convert(log_path, out_path, period_ms, warn):
         return (c - 1) * period_ms
 
     ref_i, ref = 0, None
+    no_variation = [0]
     rows = []
     pot = [None, None]
     for c in range(first, last + 2):
@@ -211,9 +214,19 @@ def convert(log_path, out_path, period_ms, warn):
         while ref_i < len(reference) and reference[ref_i][0] - offset <= t:
             ref = reference[ref_i][1]
             ref_i += 1
-        if ref is not None:
-            row["true_heading"] = f"{ref:.3f}"
+        # The stream's true_heading is the magnetic truth (the generator's
+        # convention): the reference's true heading less the variation the
+        # unit had in use; none without one.
+        var_now = (raw or {}).get("var")
+        if ref is not None and var_now is not None:
+            row["true_heading"] = f"{(ref - var_now / 10.0) % 360.0:.3f}"
+        elif ref is not None:
+            no_variation[0] += 1
         rows.append(row)
+
+    if no_variation[0]:
+        warn(f"{no_variation[0]} rows with a reference heading but no variation in use: "
+             f"their true_heading (magnetic) is left empty")
 
     # --rx: speed and variation as the unit had them, from the cycle they changed.
     rx = []
