@@ -64,6 +64,9 @@ def table(doc):
          "✓ the same firmware on an AVR proxy under simavr: NMEA byte-identical to the host's"),
         ("Clients",
          "✓ gpsd and the Signal K NMEA 0183 parser read what it sends; `compass-live` serves a pty"),
+        ("A voyage recorded on the unit's line (`$PKMZD`), replayed on the desk",
+         "✓ every HDG line back byte for byte from power-up, compass-live acting as the unit "
+         "(`ctest -R Tool.RecordAndReplay`); ✗ never recorded on a ship"),
         ("The dsPIC30F4012 drivers",
          "✓ on a register model of the part written from Microchip's manuals; ✗ not on a part"),
         ("Flash: does the image fit?",

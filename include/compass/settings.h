@@ -92,7 +92,6 @@ constexpr uint16_t kMaxRotDampingDs = 600;   // ... 60 s
 // in its cycle's frame like HDG): consecutive fields, taken as an array.
 constexpr uint8_t kSentenceKinds = 7;
 constexpr uint8_t kSlotKinds = 6;   // HDG and the five that go out in slots
-constexpr uint8_t kRawKind = 6;
 static_assert(offsetof(Settings, raw_period_ms) - offsetof(Settings, hdg_period_ms) ==
                   (kSentenceKinds - 1) * sizeof(uint16_t),
               "HDG, HDM, HDT, THS, ROT, XDR and RAW's periods follow one another");
