@@ -72,7 +72,7 @@ void StreamPlayer::attach(Mcu& mcu) {
     // q + 1 when n mod 16 < m, else q, so that any 16 in a row add up to
     // S, whichever of them the reading takes.
     Conversions& c = conversions_[channel];
-    if (c.row_ms != r.t_ms || !c.started) c = Conversions{r.t_ms, 0, true};
+    if (c.row_ms != r.t_ms) c = Conversions{r.t_ms, 0};
     const uint16_t sum = channel == 0 ? *r.pot_x_sum : *r.pot_y_sum;
     return static_cast<uint16_t>(sum / 16u + ((c.n++ % 16u) < sum % 16u ? 1u : 0u));
   };

@@ -47,8 +47,7 @@ class StreamPlayer {
   RowSource& source_;
   struct Conversions {
     uint32_t row_ms = 0;  // the row they are of
-    uint32_t n = 0;       // of the axis, in that row
-    bool started = false;
+    uint32_t n = 0;       // of the axis, in that row (a fresh row's state is the start's)
   };
   Conversions conversions_[2];
   std::deque<StreamRow> window_;

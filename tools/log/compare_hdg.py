@@ -13,7 +13,11 @@ first that differs, and after how long the replayed heading stays within
 0.1 deg (and 0.5 deg) of the unit's. --identical: exit 1 unless every line is the same.
 """
 import argparse
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import log2stream  # noqa: E402
 
 
 def hdg_by_cycle(lines):
@@ -45,8 +49,7 @@ def main(argv):
     ap.add_argument("--period-ms", type=int, default=20)
     ap.add_argument("--identical", action="store_true")
     a = ap.parse_args(argv)
-    with open(a.log) as f:
-        unit_lines = [l.split(",", 1)[1] if l[:1].isdigit() else l for l in f if l.strip() and l.strip() != "t_ms,line"]
+    unit_lines = [text for _, text, _ in log2stream.read_log(a.log)]
     with open(a.replay, errors="replace") as f:
         replay_lines = f.read().splitlines()
     with open(a.stream) as f:
