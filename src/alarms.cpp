@@ -6,16 +6,95 @@
 namespace compass {
 
 COMPASS_NOINLINE void AlarmSet::set(Alarm a, bool active, uint32_t now_ms) {
+  const uint8_t i = static_cast<uint8_t>(a);
   const uint8_t bit = mask(a);
-  if (sent_age_ms(static_cast<uint8_t>(a), now_ms) >= kAlarmChangeMinMs) {
+  const uint16_t age = sent_age_ms(i, now_ms);
+  if (age >= kAlarmChangeMinMs) {
     change_sent_ = static_cast<uint8_t>(change_sent_ & ~bit);  // the spacing is over: before the age can wrap
   }
   if (((active_ & bit) != 0) != active) {
+    // BAM: raised from normal, a fresh alert (escalation 0); from U, the
+    // same one active again. Cleared: a warning not acknowledged (nor
+    // taken over) is latched, rectified-unacknowledged.
+    if (i < kWarningCount) {
+      const bool latch = !active && !(acknowledged_ & bit) && !warning_bit(i, kTransferred);
+      if (active && !warning_bit(i, kLatched)) escalation_ = static_cast<uint8_t>(escalation_ & ~(0xFu << (4 * i)));
+      set_warning_bit(i, kSilenced, false);
+      set_warning_bit(i, kTransferred, false);
+      set_warning_bit(i, kLatched, latch);
+    }
     active_ = static_cast<uint8_t>(active ? active_ | bit : active_ & ~bit);
     changed_ = static_cast<uint8_t>(changed_ | bit);
     acknowledged_ = static_cast<uint8_t>(acknowledged_ & ~bit);  // a new condition
-    changed_ms_[static_cast<uint8_t>(a)] = now_ms;
+    changed_ms_[i] = now_ms;
+  } else if (active && i < kWarningCount && !(changed_ & bit) && !(acknowledged_ & bit) &&
+             !warning_bit(i, kTransferred) && age >= kWarningRepeatMs) {
+    // BAM's repetition of a warning left unacknowledged (V or S): V again,
+    // escalation + 1, held at 9. With ALR an active alarm is announced
+    // every 30 s, so its age never reaches this.
+    const uint8_t e = escalation(a);
+    escalation_ = static_cast<uint8_t>((escalation_ & ~(0xFu << (4 * i))) | (uint8_t(e < 9 ? e + 1 : 9) << (4 * i)));
+    set_warning_bit(i, kSilenced, false);
+    changed_ = static_cast<uint8_t>(changed_ | bit);
+    changed_ms_[i] = now_ms;
   }
+}
+
+void AlarmSet::announced(Alarm a, uint32_t now_ms, bool bam) {
+  const uint8_t i = static_cast<uint8_t>(a);
+  const uint8_t bit = mask(a);
+  if (bam && ((changed_ & bit) || revision_[i] == 0)) {
+    revision_[i] = static_cast<uint8_t>(revision_[i] >= 99 ? 1 : revision_[i] + 1);
+  }
+  change_sent_ = static_cast<uint8_t>((changed_ & bit) ? change_sent_ | bit : change_sent_ & ~bit);
+  changed_ = static_cast<uint8_t>(changed_ & ~bit);
+  requested_ = static_cast<uint8_t>(requested_ & ~bit);
+  last_sent_ms_[i] = static_cast<uint16_t>(now_ms);
+}
+
+uint8_t AlarmSet::unannounced() const {
+  uint8_t m = 0;
+  for (uint8_t i = 0; i < kAlarmCount; ++i) {
+    if (revision_[i] == 0) m = static_cast<uint8_t>(m | (1u << i));
+  }
+  return static_cast<uint8_t>(m & listed_mask());
+}
+
+char AlarmSet::state(Alarm a) const {
+  const uint8_t i = static_cast<uint8_t>(a);
+  if (!active(a)) return warning_bit(i, kLatched) ? 'U' : 'N';
+  if (i >= kWarningCount) return 'A';  // a caution: active
+  if (warning_bit(i, kTransferred)) return 'O';
+  if (acknowledged(a)) return 'A';
+  return warning_bit(i, kSilenced) ? 'S' : 'V';
+}
+
+bool AlarmSet::command(Alarm a, char command, uint32_t now_ms) {
+  const uint8_t i = static_cast<uint8_t>(a);
+  const uint8_t bit = mask(a);
+  const char s = state(a);
+  if (s == 'N') return false;
+  if (command == 'Q') {
+    requested_ = static_cast<uint8_t>(requested_ | bit);
+    return true;
+  }
+  // A caution has no acknowledgement, silence or transfer (§3).
+  if (i >= kWarningCount) return false;
+  if (command == 'A') {
+    if (s == 'A') return false;
+    set_warning_bit(i, kLatched, false);  // U: normal
+    if (s == 'U') escalation_ = static_cast<uint8_t>(escalation_ & ~(0xFu << (4 * i)));
+    acknowledged_ = static_cast<uint8_t>(s == 'U' ? acknowledged_ : acknowledged_ | bit);
+  } else if (command == 'S') {
+    if (s != 'V') return false;
+  } else {  // O
+    if (s == 'O' || s == 'U') return false;
+  }
+  set_warning_bit(i, kSilenced, command == 'S');
+  set_warning_bit(i, kTransferred, command == 'O');
+  changed_ = static_cast<uint8_t>(changed_ | bit);
+  changed_ms_[i] = now_ms;
+  return true;
 }
 
 uint16_t alarm_number(Alarm a) { return static_cast<uint16_t>(static_cast<uint8_t>(a) + 1u); }

@@ -20,6 +20,9 @@ void reply_start(nmea::SentenceBuilder& r) { r.start(word::kPkmzr, word::kPkmzr 
 // MODE's words, a run from RAW in HeadingMode's order (validate holds the mode to it).
 static_assert(uint8_t(HeadingMode::kRaw) == 0 && uint8_t(HeadingMode::kVector) == 2, "RAW, PAPER, VECTOR");
 const char* mode_name(HeadingMode m) { return word::word_after(word::kRaw, static_cast<uint8_t>(m)); }
+// ALERTS' words, ALR then BAM, in AlertLanguage's order (validate holds it to them).
+static_assert(uint8_t(word::Id::kBam) == uint8_t(word::Id::kAlr) + 1 && uint8_t(AlertLanguage::kBam) == 1,
+              "ALR, BAM");
 
 
 const char* variation_source(Variation::Source s) {
@@ -49,6 +52,9 @@ void get_value(const SettingRow& row, uint8_t which, const CommandContext& c, bo
       return;
     case ValueKind::kMode:
       r.text_field(mode_name(s.mode));
+      return;
+    case ValueKind::kAlerts:
+      r.text_field(word::word_after(word::kAlr, static_cast<uint8_t>(s.alerts)));
       return;
     case ValueKind::kVariation: {
       const Variation::Value v =
@@ -173,6 +179,15 @@ COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, cons
         return SetOutcome::kRefused;
       }
       copy.mode = static_cast<HeadingMode>(mode);
+      return SetOutcome::kSet;
+    }
+    case ValueKind::kAlerts: {
+      const uint8_t language = value.among(word::kAlr, 2);  // ALR, BAM
+      if (language == 2) {
+        error_reply(r, row.name, word::kRange);
+        return SetOutcome::kRefused;
+      }
+      copy.alerts = static_cast<AlertLanguage>(language);
       return SetOutcome::kSet;
     }
     case ValueKind::kVariation:
@@ -479,7 +494,7 @@ CommandAction handle_line(const char* line, uint8_t length, CommandContext& c,
   }
   if (!ours || !in.is(0, word::kPkmzc)) {
     read_ship_sentence(in, c.line_start_ms, c.variation, c.speed, c.utc, c.ship);
-    return c.ship.fix || c.ship.acknowledged != 0 ? CommandAction::kShipSentence
+    return c.ship.fix || c.ship.acknowledged != 0 || c.ship.alert_command != 0 ? CommandAction::kShipSentence
                                                   : CommandAction::kNone;
   }
   // COMMAND

@@ -103,9 +103,19 @@ void Outputs::begin_cycle(const ChainOutput& out, const Settings& s, const Varia
 }
 
 bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& alarms, const Utc& utc,
-                   uint32_t now_ms) {
+                   uint32_t now_ms, const Settings& s) {
+  const bool bam = s.alerts == AlertLanguage::kBam;
   if (cursor_ == kHdg) {
     ++cursor_;
+    if (bam) {
+      // A period begins when its number's parity changes: ALC's 30 s, HBT's interval.
+      const uint8_t phase = static_cast<uint8_t>(((now_ms / kAlcPeriodMs) & 1u ? kAlcPhase : 0) |
+                                                 ((now_ms / (uint32_t{s.hbt_s} * 1000u)) & 1u ? kHbtPhase : 0));
+      const uint8_t begun = static_cast<uint8_t>((phase ^ bam_bits_) & (kAlcPhase | kHbtPhase));
+      bam_bits_ = static_cast<uint8_t>(bam_bits_ ^ begun);
+      pending_ = static_cast<uint8_t>(pending_ | (begun & kAlcPhase ? kAlcPending : 0) |
+                                      (begun & kHbtPhase ? kHbtPending : 0));
+    }
     if (hdg_due_) {
       hdg_sent_ = true;
       return build_hdg(b, hdg_);
@@ -114,11 +124,17 @@ bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& a
   if (!slot_open_ || alarm_checked_) return false;
   alarm_checked_ = true;  // one sentence in the slot
   Alarm a;
-  if (alarms.due(now_ms, a)) {
+  if (alarms.due(now_ms, a, bam)) {
     const bool active = alarms.active(a);
     const bool utc_known = utc.known();
     const uint32_t utc_cs = utc_known ? utc.at(alarms.changed_ms(a)) : 0;
-    alarms.announced(a, now_ms);
+    alarms.announced(a, now_ms, bam);
+    if (bam) {
+      const uint8_t i = static_cast<uint8_t>(a);
+      const AlfData d{alarms.next_alf_sequence(), utc_known, utc_cs, i < kWarningCount, alarms.state(a),
+                      static_cast<uint8_t>(alarm_number(a)), alarms.revision(a), alarms.escalation(a), alarm_text(a)};
+      return build_alf(b, d);
+    }
     return build_alr(b, utc_known, utc_cs, alarm_number(a), active, alarms.acknowledged(a), alarm_text(a));
   }
   // Of those waiting, the one due again soonest (earliest deadline first:
@@ -142,6 +158,34 @@ bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& a
       default:
         return build_xdr(b, out.tilt_valid, tenths_within(out.pitch_cdeg, 1800), tenths_within(out.roll_cdeg, 1800));
     }
+  }
+  return bam && next_bam(b, alarms, s);
+}
+
+// ALC, then HBT, when due and nothing else waits. ALC waits while an ALF
+// does, so that it lists what the ALFs last said; five alerts take two
+// sentences, in two slots.
+COMPASS_NOINLINE bool Outputs::next_bam(nmea::SentenceBuilder& b, AlarmSet& alarms, const Settings& s) {
+  if ((pending_ & kAlcPending) != 0 && !alarms.announcing()) {
+    const uint8_t listed = alarms.listed_mask();
+    uint8_t count = 0;
+    for (uint8_t i = 0; i < kAlarmCount; ++i) count = static_cast<uint8_t>(count + ((listed >> i) & 1u));
+    const uint8_t total = count > kAlcEntriesPerSentence ? 2 : 1;
+    const bool second = (bam_bits_ & kAlcSecondPart) != 0;
+    // The message's identifier: the next at its first sentence, the same at its second.
+    const uint8_t sequence = alarms.alc_sequence(!second);
+    if (second || total == 1) {
+      pending_ = static_cast<uint8_t>(pending_ & ~kAlcPending);
+      bam_bits_ = static_cast<uint8_t>(bam_bits_ & ~kAlcSecondPart);
+    } else {
+      bam_bits_ = static_cast<uint8_t>(bam_bits_ | kAlcSecondPart);
+    }
+    return build_alc(b, total, second ? 2 : 1, sequence, listed, second ? kAlcEntriesPerSentence : 0,
+                     alarms.revisions());
+  }
+  if ((pending_ & kHbtPending) != 0) {
+    pending_ = static_cast<uint8_t>(pending_ & ~kHbtPending);
+    return build_hbt(b, s.hbt_s, hdg_.heading.valid, alarms.next_hbt_sequence());
   }
   return false;
 }

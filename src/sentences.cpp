@@ -1,6 +1,7 @@
 #include "compass/sentences.h"
 
 #include "compass/fixed_point.h"
+#include "compass/settings.h"
 #include "compass/words.h"
 
 namespace compass {
@@ -60,21 +61,92 @@ bool build_rot(nmea::SentenceBuilder& b, bool valid, int32_t tenths_per_minute) 
   return b.finish();
 }
 
-bool build_alr(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs, uint16_t number,
-               bool active, bool acknowledged, const char* text) {
-  b.start(kTalker, word::kAlr);
+namespace {
+
+// hhmmss.ss, or null: ALR's and ALF's.
+COMPASS_NOINLINE void utc_field(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs) {
   if (utc_known) {
-    // hhmmss.ss
     const uint32_t s = utc_cs / 100u;
     b.digits_field(s / 3600u * 10000u + s / 60u % 60u * 100u + s % 60u, 6);
     b.append_digits('.', utc_cs % 100u, 2);
   } else {
     b.null_field();
   }
+}
+
+// The unit's mnemonic and an identifier: ",KMZ,<identifier>".
+COMPASS_NOINLINE void alert_id_fields(nmea::SentenceBuilder& b, int32_t identifier) {
+  b.text_field(word::kKmz);
+  b.fixed_field(identifier, 0);
+}
+
+}  // namespace
+
+bool build_alr(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs, uint16_t number,
+               bool active, bool acknowledged, const char* text) {
+  b.start(kTalker, word::kAlr);
+  utc_field(b, utc_known, utc_cs);
   b.digits_field(number, 3);
   b.char_field(active ? 'A' : 'V');
   b.char_field(acknowledged ? 'A' : 'V');
   b.text_field(text);
+  return b.finish();
+}
+
+bool build_alf(nmea::SentenceBuilder& b, const AlfData& d) {
+  b.start(kTalker, word::kAlf);
+  b.digits_field(1, 1);
+  b.digits_field(1, 1);
+  b.digits_field(d.sequence, 1);
+  utc_field(b, d.utc_known, d.utc_cs);
+  b.char_field('B');
+  b.char_field(d.warning ? 'W' : 'C');
+  b.char_field(d.state);
+  alert_id_fields(b, 10000 + int32_t{d.number});
+  b.digits_field(1, 1);
+  b.digits_field(d.revision, 1);
+  b.digits_field(d.escalation, 1);
+  b.text_field(d.text);
+  return b.finish();
+}
+
+bool build_alc(nmea::SentenceBuilder& b, uint8_t total, uint8_t number, uint8_t sequence, uint8_t listed,
+               uint8_t skip, const uint8_t revisions[]) {
+  b.start(kTalker, word::kAlc);
+  b.digits_field(total, 2);
+  b.digits_field(number, 2);
+  b.digits_field(sequence, 2);
+  uint8_t entries = 0;
+  uint8_t seen = 0;
+  for (uint8_t i = 0; i < kAlarmCount; ++i) {
+    if ((listed & (1u << i)) != 0 && seen++ >= skip && entries < kAlcEntriesPerSentence) ++entries;
+  }
+  b.digits_field(entries, 1);
+  seen = 0;
+  for (uint8_t i = 0; i < kAlarmCount && entries != 0; ++i) {
+    if ((listed & (1u << i)) == 0 || seen++ < skip) continue;
+    alert_id_fields(b, 10001 + int32_t{i});
+    b.digits_field(1, 1);
+    b.digits_field(revisions[i], 1);
+    --entries;
+  }
+  return b.finish();
+}
+
+bool build_arc(nmea::SentenceBuilder& b, int32_t identifier, int32_t instance, char command) {
+  b.start(kTalker, word::kArc);
+  b.null_field();
+  alert_id_fields(b, identifier);
+  b.fixed_or_null_field(instance != 0, instance, 0);
+  b.char_field(command);
+  return b.finish();
+}
+
+bool build_hbt(nmea::SentenceBuilder& b, uint8_t interval_s, bool normal, uint8_t sequence) {
+  b.start(kTalker, word::kHbt);
+  b.digits_field(interval_s, 1);
+  b.char_field(normal ? 'A' : 'V');
+  b.digits_field(sequence, 1);
   return b.finish();
 }
 

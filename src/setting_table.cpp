@@ -56,6 +56,8 @@ constexpr SettingRow kRows[] = {
     {word::kVersion, Selector::kNone, ValueKind::kVersion, 0, 0, 0, false, 0, kGetOnly, 0, 0},
     {word::kAlarms, Selector::kNone, ValueKind::kAlarms, 0, 0, 0, false, 0, kGetOnly, 0, 0},
     {word::kAccuracy, Selector::kNone, ValueKind::kAccuracy, 0, 0, 0, false, 0, kGetOnly, 0, 0},
+    {word::kAlerts, Selector::kNone, ValueKind::kAlerts, off(offsetof(Settings, alerts)), 0, 1, false, 0, kInst, 0, 1},
+    {word::kHbt, Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, hbt_s)), 0, 1, false, 0, kInst, 1, 255},
 };
 constexpr uint8_t kRowCount = sizeof kRows / sizeof kRows[0];
 
@@ -227,6 +229,8 @@ constexpr uint8_t kRowOf[] = {
     15,      // kRotDamping: ROTDAMP
     14,      // kSpeedLapse: SPEEDLAPSE
     9,       // kSlots
+    22,      // kAlerts: ALERTS
+    23,      // kHbt: HBT
 };
 
 }  // namespace

@@ -13,13 +13,14 @@ using nmea::parse_fixed;
 
 // The formatters read, in the order of Kind: VHW, RMC and VTG a run of
 // the word table (the speed's sources), then ACK, which follows it.
-enum Kind : uint8_t { kVhw, kRmc, kVtg, kAck, kOther };
+enum Kind : uint8_t { kVhw, kRmc, kVtg, kAck, kAcn, kOther };
 
 Kind kind_of(const Field& address) {
   if (address.n != 5) return kOther;
   const Field formatter{address.p + 2, 3};
   const uint8_t k = formatter.among(word::kVhw, kAck);
-  return k < kAck ? static_cast<Kind>(k) : (formatter.is(word::kAck) ? kAck : kOther);
+  return k < kAck ? static_cast<Kind>(k)
+                  : (formatter.is(word::kAck) ? kAck : (formatter.is(word::kAcn) ? kAcn : kOther));
 }
 
 // Field k of s, one letter that is `c`.
@@ -76,6 +77,32 @@ COMPASS_NOINLINE void take_rmc_time_and_variation(const nmea::Sentence& s, uint3
   }
 }
 
+// ACN (docs/alerts.md §1, §3): 1 time, 2 mnemonic, 3 identifier, 4
+// instance, 5 command, 6 status flag. An invalid one, or another source's
+// alert, is ignored (r.alert_command stays 0). Its own frame, beside the
+// other kinds'.
+COMPASS_NOINLINE void read_acn(const nmea::Sentence& s, ShipSentenceResult& r) {
+  uint32_t cs = 0;
+  int32_t id = 0, instance = 0;
+  const char command = s.length[5] == 1 ? s.line[s.at[5]] : '\0';
+  if (s.count != 7 || s.too_many || (!s.empty(1) && !parse_utc(s.field(1), cs)) || !letter(s, 6, 'C') ||
+      (command != 'A' && command != 'Q' && command != 'O' && command != 'S') || !parse_fixed(s, 3, 0, id) ||
+      (!s.empty(4) && (!parse_fixed(s, 4, 0, instance) || instance < 1 || instance > 999999))) {
+    return;
+  }
+  uint8_t target = kAcnNotOurs;
+  if (s.empty(2)) {
+    if (id != 0) return;  // a standardized alert: the unit has none
+    target = kAcnEveryAlert;
+  } else {
+    if (!s.is(2, word::kKmz) || id < 10000 || id > 9999999) return;  // another source's, or not an identifier
+    const int32_t n = id - 10001;
+    if (n >= 0 && n < kAlarmCount && instance == 1) target = static_cast<uint8_t>(n);
+  }
+  r.alert_command = command;
+  r.alert = AlertCommand{id, instance, target};
+}
+
 }  // namespace
 
 void read_ship_sentence(const nmea::Sentence& s, uint32_t at_ms, Variation& variation, ShipSpeed& speed, Utc& utc,
@@ -105,6 +132,9 @@ void read_ship_sentence(const nmea::Sentence& s, uint32_t at_ms, Variation& vari
       }
       break;
     }
+    case kAcn:
+      read_acn(s, r);
+      break;
     case kAck: {
       int32_t id = 0;
       if (n >= 2 && parse_fixed(s, 1, 0, id) && id > 0 && id < 1000) {

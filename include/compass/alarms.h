@@ -28,7 +28,9 @@ const char* alarm_text(Alarm a);
 
 class AlarmSet {
  public:
-  // Out of line (alarms.cpp): the monitor sets each alarm every cycle.
+  // Out of line (alarms.cpp): the monitor sets each alarm every cycle. A
+  // warning (BAM) left unacknowledged kWarningRepeatMs after its last
+  // announcement is repeated here: its escalation counter + 1, a change.
   void set(Alarm a, bool active, uint32_t now_ms);
   bool active(Alarm a) const { return (active_ & mask(a)) != 0; }
   uint8_t active_mask() const { return active_; }  // bit i: Alarm i
@@ -47,14 +49,18 @@ class AlarmSet {
     }
   }
 
-  // The next alarm to announce, if one is due: changes first.
-  bool due(uint32_t now_ms, Alarm& which) const {
+  // The next alarm to announce, if one is due: changes (and, with BAM, a
+  // requested repeat, or an alert not yet announced in BAM) first; then,
+  // with ALR, the 30 s repeat of an active one.
+  bool due(uint32_t now_ms, Alarm& which, bool bam = false) const {
+    const uint8_t want = static_cast<uint8_t>(changed_ | (bam ? requested_ | unannounced() : 0));
     for (uint8_t i = 0; i < kAlarmCount; ++i) {
-      if ((changed_ & (1u << i)) && (!(change_sent_ & (1u << i)) || sent_age_ms(i, now_ms) >= kAlarmChangeMinMs)) {
+      if ((want & (1u << i)) && (!(change_sent_ & (1u << i)) || sent_age_ms(i, now_ms) >= kAlarmChangeMinMs)) {
         which = static_cast<Alarm>(i);
         return true;
       }
     }
+    if (bam) return false;
     for (uint8_t i = 0; i < kAlarmCount; ++i) {
       if ((active_ & (1u << i)) && sent_age_ms(i, now_ms) >= kAlarmRepeatMs) {
         which = static_cast<Alarm>(i);
@@ -63,27 +69,79 @@ class AlarmSet {
     }
     return false;
   }
-  void announced(Alarm a, uint32_t now_ms) {
-    change_sent_ = static_cast<uint8_t>((changed_ & mask(a)) ? change_sent_ | mask(a) : change_sent_ & ~mask(a));
-    changed_ = static_cast<uint8_t>(changed_ & ~mask(a));
-    last_sent_ms_[static_cast<uint8_t>(a)] = static_cast<uint16_t>(now_ms);
-  }
+  // Out of line: with BAM a change announced takes the next revision.
+  void announced(Alarm a, uint32_t now_ms, bool bam = false);
   static constexpr uint32_t kAlarmChangeMinMs = 1000;
+
+  // ---- BAM (docs/alerts.md §3)
+  // The alert's state: V active-unacknowledged, S silenced, A acknowledged
+  // (a caution: active), O responsibility transferred, U rectified-
+  // unacknowledged, N normal.
+  char state(Alarm a) const;
+  uint8_t revision(Alarm a) const { return revision_[static_cast<uint8_t>(a)]; }
+  uint8_t escalation(Alarm a) const {
+    const uint8_t i = static_cast<uint8_t>(a);
+    return i < kWarningCount ? static_cast<uint8_t>((escalation_ >> (4 * i)) & 0xFu) : uint8_t{0};
+  }
+  // The alerts not normal (active, or rectified and not acknowledged): ALC's.
+  uint8_t listed_mask() const { return static_cast<uint8_t>(active_ | (warning_bits_ >> kLatched)); }
+  // A change or a requested repeat waits to be announced: ALC waits for it,
+  // so that it lists what the ALFs last said.
+  bool announcing() const { return (changed_ | requested_ | unannounced()) != 0; }
+  // An ACN's command (A, S, O, Q) for alarm a, as §3's table allows it;
+  // false: refused (ARC).
+  bool command(Alarm a, char command, uint32_t now_ms);
+  // ALF's message identifier, HBT's sequence (0-9 each), ALC's (0-99):
+  // each the next, at its sentence.
+  uint8_t next_alf_sequence() { return next_decimal(0); }
+  uint8_t next_hbt_sequence() { return next_decimal(4); }
+  // ALC's: a new message's (the next), or the last one's again (its second sentence).
+  uint8_t alc_sequence(bool new_message) {
+    const uint8_t s = alc_sequence_;
+    if (!new_message) return static_cast<uint8_t>(s == 0 ? 99 : s - 1);
+    alc_sequence_ = static_cast<uint8_t>(s >= 99 ? 0 : s + 1);
+    return s;
+  }
+  const uint8_t* revisions() const { return revision_; }
 
  private:
   static uint8_t mask(Alarm a) { return static_cast<uint8_t>(1u << static_cast<uint8_t>(a)); }
+  // warning_bits_: for the warnings (alarms 0 and 1), two bits each of
+  // silenced (S), responsibility transferred (O) and latched (rectified,
+  // not yet acknowledged: U).
+  static constexpr uint8_t kSilenced = 0, kTransferred = 2, kLatched = 4;
+  bool warning_bit(uint8_t i, uint8_t kind) const { return i < kWarningCount && (warning_bits_ >> (kind + i)) & 1u; }
+  void set_warning_bit(uint8_t i, uint8_t kind, bool on) {
+    const uint8_t bit = static_cast<uint8_t>(1u << (kind + i));
+    warning_bits_ = static_cast<uint8_t>(on ? warning_bits_ | bit : warning_bits_ & ~bit);
+  }
+  // Listed, and never announced since power-up (ALR was in force).
+  uint8_t unannounced() const;
+  uint8_t next_decimal(uint8_t shift) {
+    const uint8_t s = static_cast<uint8_t>((sequence_ >> shift) & 0xFu);
+    sequence_ = static_cast<uint8_t>((sequence_ & ~(0xFu << shift)) | ((s >= 9 ? 0u : s + 1u) << shift));
+    return s;
+  }
   uint8_t active_ = 0;
   uint8_t changed_ = 0;
   uint8_t acknowledged_ = 0;
   // The time since an alarm's last announcement, modulo 65.536 s: an active
-  // alarm is announced every kAlarmRepeatMs, and set(), each cycle, forgets a
+  // alarm is announced every kAlarmRepeatMs (ALR) or, a warning not
+  // acknowledged, kWarningRepeatMs (BAM), and set(), each cycle, forgets a
   // change announced more than kAlarmChangeMinMs ago, so neither compare
   // ever sees an age that wrapped (10 B of RAM saved over 32-bit times).
   uint16_t sent_age_ms(uint8_t i, uint32_t now_ms) const {
     return static_cast<uint16_t>(static_cast<uint16_t>(now_ms) - last_sent_ms_[i]);
   }
-  static_assert(kAlarmRepeatMs <= 60000u, "an active alarm's age stays short of the wrap");
+  static_assert(kAlarmRepeatMs <= 60000u && kWarningRepeatMs <= 60000u, "an active alarm's age stays short of the wrap");
   uint8_t change_sent_ = 0;  // the last announcement (at last_sent_ms_) was of a change
+  // BAM's state beside ALR's bits (acknowledged_ is BAM's A).
+  uint8_t warning_bits_ = 0;
+  uint8_t requested_ = 0;    // ACN Q: announce again, unchanged
+  uint8_t escalation_ = 0;   // two 4-bit counters, 0-9: alarm 0's low, alarm 1's high
+  uint8_t sequence_ = 0;     // ALF's message identifier (low 4 bits) and HBT's (high)
+  uint8_t alc_sequence_ = 0;
+  uint8_t revision_[kAlarmCount] = {};  // 1-99 at the last ALF; 0: none since power-up
   uint16_t last_sent_ms_[kAlarmCount] = {};  // the low 16 bits of the ms clock
   uint32_t changed_ms_[kAlarmCount] = {};
 };

@@ -299,7 +299,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       announce_reset(builder);
     }
     if (calibration_.active() && ++progress_.cycles >= kProgressEveryCycles) report_progress(builder);
-    while (outputs_.next(builder, out, alarms_, utc_, now)) queue(builder);
+    while (outputs_.next(builder, out, alarms_, utc_, now, settings_)) queue(builder);
   }
 
   // Between control cycles, one bounded piece of work: a swing's sample, a step of a
@@ -483,9 +483,32 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     const CommandAction a = handle_line(line, n, context, reply);
     if (reply.size() != 0) queue(reply);
     if (a != CommandAction::kShipSentence) return a;
-    if (context.ship.acknowledged != 0) alarms_.acknowledge(context.ship.acknowledged);
+    // The alerts' commands of the language in force: ACK with ALR, ACN with BAM.
+    const bool bam = settings_.alerts == AlertLanguage::kBam;
+    if (context.ship.acknowledged != 0 && !bam) alarms_.acknowledge(context.ship.acknowledged);
+    if (context.ship.alert_command != 0 && bam) alert_command(context.ship, now, reply);
     if (context.ship.fix) take_fix(context.ship.gnss, now);
     return CommandAction::kNone;
+  }
+
+  // An ACN (BAM), as docs/alerts.md §3's table allows it; a refusal is
+  // answered with ARC at once, as a command's reply (the transmitter had
+  // room for one when the line was read). Identifier 0 acts on every alert
+  // that allows the command, and refuses none.
+  // `reply`: input_line's, empty after another talker's sentence.
+  COMPASS_NOINLINE void alert_command(const ShipSentenceResult& r, uint32_t now, nmea::SentenceBuilder& reply) {
+    const AlertCommand& c = r.alert;
+    bool refused = c.target == kAcnNotOurs;
+    for (uint8_t i = 0; i < kAlarmCount; ++i) {
+      if (c.target == kAcnEveryAlert) {
+        (void)alarms_.command(static_cast<Alarm>(i), r.alert_command, now);
+      } else if (c.target == i) {
+        refused = !alarms_.command(static_cast<Alarm>(i), r.alert_command, now);
+      }
+    }
+    if (!refused) return;
+    build_arc(reply, c.identifier, c.instance, r.alert_command);
+    queue(reply);
   }
 
   COMPASS_NOINLINE void act(CommandAction a) {

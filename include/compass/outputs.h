@@ -32,7 +32,10 @@ class Outputs {
   // Builds the next sentence due in this cycle, of the chain's output
   // that began it, an alarm's ALR first (dated by `utc` when it is
   // known); false when none is left.
-  bool next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& alarms, const Utc& utc, uint32_t now_ms);
+  // With BAM (s.alerts): ALF in the alarm's place, and ALC every 30 s and
+  // HBT every HBT seconds each in a slot of its own, after the others.
+  bool next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& alarms, const Utc& utc, uint32_t now_ms,
+            const Settings& s);
 
   // The values of the cycle, for the trace and the tests.
   const Tenths& sensor() const { return hdg_.heading; }
@@ -44,7 +47,12 @@ class Outputs {
 
  private:
   enum Kind : uint8_t { kHdg = 0, kHdm, kHdt, kThs, kRot, kXdr, kKinds };
-  static_assert(kKinds <= 8, "pending_ holds a bit a kind");
+  // BAM's two, in pending_'s last bits; their times from the clock's
+  // 30 s and HBT-second grid (bam_bits_ keeps the parity of each period).
+  enum : uint8_t { kAlcPending = 1u << 6, kHbtPending = 1u << 7 };
+  enum : uint8_t { kAlcPhase = 1u << 0, kHbtPhase = 1u << 1, kAlcSecondPart = 1u << 2 };
+  static_assert(kKinds <= 6, "pending_ holds a bit a kind, and ALC's and HBT's");
+  bool next_bam(nmea::SentenceBuilder& b, AlarmSet& alarms, const Settings& s);
   static_assert(kKinds == kSlotKinds, "a period for each kind, in its order (settings.h)");
   void update_rot(const ChainOutput& out, const Settings& s);
 
@@ -61,6 +69,7 @@ class Outputs {
   bool rot_seeded_ = false;
   uint8_t valid_run_ = 0;
   bool rot_valid_ = false;
+  uint8_t bam_bits_ = 0;
   HdgData hdg_{};  // the sensor's heading, the deviation and the variation: HDG as it goes out
   Tenths magnetic_{}, true_{};
   // ROT: the per-cycle change of the heading, damped by a first-order

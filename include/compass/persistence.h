@@ -48,7 +48,8 @@ constexpr uint16_t kLayoutList[] = {
     period_offset(kThsPeriod), period_offset(kRotPeriod),
     period_offset(kXdrPeriod), period_offset(kRawPeriod), offsetof(Settings, rot_damping_ds),
     offsetof(Settings, manual_variation_set), offsetof(Settings, manual_variation_tenths),
-    offsetof(Settings, rmc_lapse_s), offsetof(Settings, speed_lapse_s)};
+    offsetof(Settings, rmc_lapse_s), offsetof(Settings, speed_lapse_s), offsetof(Settings, hbt_s),
+    offsetof(Settings, alerts)};
 
 constexpr uint16_t layout_fingerprint() {
   uint16_t h = 0x1D0F;

@@ -44,6 +44,37 @@ bool build_rot(nmea::SentenceBuilder& b, bool valid, int32_t tenths_per_minute);
 // description.
 bool build_alr(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs, uint16_t number,
                bool active, bool acknowledged, const char* text);
+// BAM (docs/alerts.md §1). ALF - alert sentence, one sentence of one:
+//   $HCALF,1,1,x,hhmmss.ss,B,a,a,KMZ,1000n,1,x.x,x,c--c*hh
+// the message identifier (0-9), UTC of the last change (null before any),
+// category B, priority (W warning, C caution), state (V S A O U N), the
+// unit's mnemonic, identifier 10000 + the alarm's number, instance 1, the
+// revision counter (1-99), the escalation counter (0-9), the title.
+struct AlfData {
+  uint8_t sequence;
+  bool utc_known;
+  uint32_t utc_cs;
+  bool warning;
+  char state;
+  uint8_t number;  // 1..5
+  uint8_t revision;
+  uint8_t escalation;
+  const char* text;
+};
+bool build_alf(nmea::SentenceBuilder& b, const AlfData& d);
+// ALC - cyclic alert list: $HCALC,xx,xx,xx,x.x[,KMZ,1000n,1,rr]...*hh, the
+// alerts of `listed` (bit i: alarm i) from the `skip`-th, at most
+// kAlcEntriesPerSentence, at `revisions`; sentence `number` of `total`.
+constexpr uint8_t kAlcEntriesPerSentence = 4;
+bool build_alc(nmea::SentenceBuilder& b, uint8_t total, uint8_t number, uint8_t sequence, uint8_t listed,
+               uint8_t skip, const uint8_t revisions[]);
+// ARC - alert command refused: $HCARC,,KMZ,x.x,x.x,c*hh, no release time,
+// the refused ACN's identifier and instance (0: null) and its command.
+bool build_arc(nmea::SentenceBuilder& b, int32_t identifier, int32_t instance, char command);
+// HBT - heartbeat supervision: $HCHBT,x.x,A,x*hh, the interval in seconds,
+// A in normal operation (V while the heading is null), the sequence 0-9.
+bool build_hbt(nmea::SentenceBuilder& b, uint8_t interval_s, bool normal, uint8_t sequence);
+
 // XDR - transducer measurements: pitch and roll,
 //   $HCXDR,A,x.x,D,PTCH,A,x.x,D,ROLL*hh
 // angular displacement in degrees, pitch bow up positive, roll starboard
@@ -77,6 +108,11 @@ constexpr uint8_t kMaxHdtLength = 19;
 constexpr uint8_t kMaxThsLength = 19;
 constexpr uint8_t kMaxRotLength = 21;
 constexpr uint8_t kMaxAlrLength = 44;
+// `$HCALF,1,1,9,235959.99,B,W,V,KMZ,10004,1,99,9,NOT CALIBRATED*hh` CR LF;
+// ALC's two sentences with five entries (82 + 37); HBT at 255 s.
+constexpr uint8_t kMaxAlfLength = 65;
+constexpr uint8_t kMaxAlcLength = 119;
+constexpr uint8_t kMaxHbtLength = 19;
 constexpr uint8_t kMaxXdrLength = 41;
 constexpr uint8_t kMaxRawLength = 53;
 

@@ -38,6 +38,7 @@ enum class ValueKind : uint8_t {
   kVersion,      // GET only: the firmware's version and the settings' layout
   kAlarms,       // GET only: the active alarms' numbers, or NONE
   kAccuracy,     // GET only: the accuracy estimate's largest and fast figures, tenths, or null
+  kAlerts,       // ALR | BAM
 };
 
 enum SettingFlags : uint8_t {

@@ -30,6 +30,10 @@ constexpr uint8_t kSentenceKinds = 7;
 constexpr uint8_t kSlotKinds = 6;   // HDG and the five that go out in slots
 enum SentencePeriod : uint8_t { kHdgPeriod, kHdmPeriod, kHdtPeriod, kThsPeriod, kRotPeriod, kXdrPeriod, kRawPeriod };
 
+// The alerts' language (ALERTS): IEC 61162-1's ALR and ACK, or Bridge Alert
+// Management's ALF, ALC, ARC, HBT and ACN (docs/alerts.md).
+enum class AlertLanguage : uint8_t { kAlr = 0, kBam = 1 };
+
 struct Settings {
   // ---- Installation
   SensorCalibration sensor;                    // CALDATA, from a calibration swing
@@ -48,6 +52,9 @@ struct Settings {
   uint8_t heading_filter_shift;
   uint8_t vector_pot_filter_shift;  // vector mode
   uint8_t vector_heading_shift;     // HeadingTracker: a = 2^-k
+  // Installation, in a byte the word-aligned layout had spare: HBT, BAM's
+  // heartbeat interval, seconds (1..255).
+  uint8_t hbt_s;
   uint16_t control_period_ms;    // how often the chain runs
   // Sentence periods, ms, multiples of the control period; 0: not sent.
   // By SentencePeriod: HDG ... XDR, and RAW ($PKMZD, what each cycle
@@ -55,6 +62,7 @@ struct Settings {
   uint16_t sentence_period_ms[kSentenceKinds];
   uint16_t rot_damping_ds;          // ROTDAMP, tenths of a second
   bool manual_variation_set;
+  AlertLanguage alerts;             // ALERTS, installation: in the byte before the next word
   int16_t manual_variation_tenths;  // VAR by hand, easterly +
   uint16_t rmc_lapse_s;             // an RMC's variation holds this long
   uint16_t speed_lapse_s;           // a received speed holds this long
@@ -64,6 +72,12 @@ struct Settings {
 // when one changes; the bandwidth check counts four active alarms.
 constexpr uint16_t kAlarmRepeatMs = 30000;
 constexpr uint8_t kAlarmCount = 5;
+// BAM (docs/alerts.md): ALC, the list of the alerts not normal, every 30 s;
+// the warnings (the first kWarningCount alarms; the rest are cautions)
+// repeated every 60 s while unacknowledged.
+constexpr uint16_t kAlcPeriodMs = 30000;
+constexpr uint16_t kWarningRepeatMs = 60000;
+constexpr uint8_t kWarningCount = 2;
 
 // Ranges the settings are held to (validate below, and the command table).
 constexpr int16_t kMaxArmDm = 500;           // 50.0 m
@@ -114,6 +128,7 @@ constexpr Settings make_default_settings() {
   s.heading_filter_shift = 5;
   s.vector_pot_filter_shift = 0;
   s.vector_heading_shift = 3;
+  s.hbt_s = 60;
   s.control_period_ms = 20;
   s.sentence_period_ms[kHdgPeriod] = 100;
   s.sentence_period_ms[kHdmPeriod] = 0;
@@ -124,6 +139,7 @@ constexpr Settings make_default_settings() {
   s.sentence_period_ms[kRawPeriod] = 0;
   s.rot_damping_ds = 10;
   s.manual_variation_set = false;
+  s.alerts = AlertLanguage::kAlr;
   s.manual_variation_tenths = 0;
   s.rmc_lapse_s = 600;
   s.speed_lapse_s = 5;
@@ -172,6 +188,8 @@ enum class SettingsError : uint8_t {
   kRotDamping,
   kSpeedLapse,
   kSlots,  // the sentences besides HDG are due more often than their cycles come (Outputs)
+  kAlerts,
+  kHbt,
 };
 
 // Bytes a second the sentence set needs at its longest, alarms included.

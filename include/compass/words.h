@@ -42,6 +42,8 @@ namespace word {
   X(kNotCalibrated, "NOT CALIBRATED") X(kHdgAccuracy, "HDG ACCURACY")                                  \
   /* Addresses, and the replies' words. */                                                              \
   X(kPkmzr, "PKMZR") X(kPkmzc, "PKMZC") X(kPkmzd, "PKMZD") X(kHc, "HC") X(kAlr, "ALR")                  \
+  /* ALERTS' words (AlertLanguage's order, from ALR); BAM's formatters and mnemonic. */             \
+  X(kBam, "BAM") X(kAlf, "ALF") X(kAlc, "ALC") X(kArc, "ARC") X(kAcn, "ACN") X(kKmz, "KMZ")          \
   X(kTxt, "TXT") X(kPtch, "PTCH") X(kRoll, "ROLL") X(kOk, "OK") X(kErr, "ERR")                          \
   X(kResetTrap, "RESET TRAP") X(kAll, "ALL") X(kAuto, "AUTO") X(kRunning, "RUNNING")                    \
   X(kProgress, "PROGRESS") X(kTooFast, "TOOFAST") X(kTooSlow, "TOOSLOW") X(kTilted, "TILTED")           \
@@ -59,7 +61,8 @@ namespace word {
   X(kDip, "DIP") X(kDev, "DEV") X(kAlign, "ALIGN") X(kVar, "VAR") X(kRmcLapse, "RMCLAPSE")              \
   X(kSent, "SENT") X(kBaud, "BAUD") X(kArm, "ARM") X(kPend, "PEND") X(kSpeed, "SPEED")                  \
   X(kSpeedLapse, "SPEEDLAPSE") X(kRotDamp, "ROTDAMP") X(kCalData, "CALDATA") X(kReset, "RESET")         \
-  X(kVersion, "VERSION") X(kAlarms, "ALARMS") X(kAccuracy, "ACCURACY")
+  X(kVersion, "VERSION") X(kAlarms, "ALARMS") X(kAccuracy, "ACCURACY") X(kAlerts, "ALERTS")          \
+  X(kHbt, "HBT")
 
 enum class Id : uint8_t {
 #define COMPASS_WORD_ID(name, text) name,

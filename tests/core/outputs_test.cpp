@@ -127,7 +127,7 @@ std::map<std::string, int> sent_in(const Settings& s, int cycles, std::vector<st
     if (i >= held_from && i < held_to) o.hold_slot();
     nmea::SentenceBuilder b;
     std::string cycle;
-    while (o.next(b, out, alarms, Utc{}, now)) {
+    while (o.next(b, out, alarms, Utc{}, now, s)) {
       const std::string address = one(b).address;
       ++n[address];
       cycle += address.substr(2) + " ";
@@ -243,7 +243,7 @@ TEST(Rot, IsTheRateOfTurnThroughNorthUnfooledByTheWrap) {
     out.heading_cdeg = (31000 + 40 * i) % 36000;
     o.begin_cycle(out, s, Variation::Value{false, false, 0, Variation::Source::kNone});
     nmea::SentenceBuilder b;
-    while (o.next(b, out, alarms, Utc{}, 20u * i)) {
+    while (o.next(b, out, alarms, Utc{}, 20u * i, s)) {
     }
     if (i > 20) {
       ASSERT_TRUE(o.rot_valid());

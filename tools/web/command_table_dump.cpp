@@ -28,6 +28,7 @@ const char* kind_name(compass::ValueKind k) {
     case ValueKind::kVersion: return "version";
     case ValueKind::kAlarms: return "alarms";
     case ValueKind::kAccuracy: return "accuracy";
+    case ValueKind::kAlerts: return "alerts";
   }
   return "?";
 }
@@ -41,6 +42,7 @@ const char* kind_words(compass::ValueKind k) {
     case ValueKind::kVariation: return "[\"NONE\"]";
     case ValueKind::kSpeed: return "[\"AUTO\"]";
     case ValueKind::kCalData: return "[\"NONE\"]";
+    case ValueKind::kAlerts: return "[\"ALR\", \"BAM\"]";
     default: return "[]";
   }
 }
