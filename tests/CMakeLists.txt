@@ -17,6 +17,7 @@ add_executable(compass_tests
   core/heading_tracker_test.cpp
   core/outputs_test.cpp
   core/alarms_test.cpp
+  core/bam_test.cpp
   core/commands_test.cpp
   core/sea_compensation_test.cpp
   core/conic_fit_test.cpp
@@ -197,6 +198,12 @@ add_test(NAME ShipMotion.ClosedForms
 # sentences of each layout in docs/alerts.md (issue 35).
 add_test(NAME Bam.ReceiverLayouts
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/bam_receiver_test.py)
+# A voyage through compass-replay with BAM and its ACN scripts, followed by
+# that receiver: every alert's life in order with its counters, bad ACNs
+# refused or ignored with nothing changed, ALERTS and HBT (issue 35 §3).
+add_test(NAME Bam.VoyageThroughReplay
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/bam_voyage_test.py $<TARGET_FILE:compass-replay>)
+set_tests_properties(Bam.VoyageThroughReplay PROPERTIES TIMEOUT 300)
 # The accuracy estimate's prototype and scorer (tools/eval/accuracy.py)
 # against closed forms and hand-made series (issue 35).
 add_test(NAME Accuracy.PrototypeAndScoring
