@@ -64,7 +64,8 @@ TEST(BamSentences, AlfLongestIsTheBudgetsFigure) {
   nmea::SentenceBuilder b;
   ASSERT_TRUE(build_alf(b, AlfData{9, true, 8639999u, true, 'V', 4, 99, 9, "NOT CALIBRATED"}));
   EXPECT_EQ(b.size(), kMaxAlfLength);
-  EXPECT_EQ(std::string(b.data(), b.size()).substr(0, 57), "$HCALF,1,1,9,235959.99,B,W,V,KMZ,10004,1,99,9,NOT CALIBR");
+  const std::string line(b.data(), b.size());
+  EXPECT_EQ(line.substr(0, line.find('*')), "$HCALF,1,1,9,235959.99,B,W,V,KMZ,10004,1,99,9,NOT CALIBRATED");
 }
 
 TEST(BamSentences, AlcFieldByField) {
@@ -132,7 +133,10 @@ struct Machine {
   void bring(Alarm a, char state) {
     if (state == 'N') return;
     condition(a, true);
-    if (state == 'S' || state == 'A' || state == 'O') ASSERT_TRUE(command(a, state));
+    const bool caution = static_cast<uint8_t>(a) >= kWarningCount;  // active is its A
+    if (!caution && (state == 'S' || state == 'A' || state == 'O')) {
+      ASSERT_TRUE(command(a, state));
+    }
     if (state == 'U') condition(a, false);
     ASSERT_EQ(set.state(a), state);
   }

@@ -321,8 +321,9 @@ TEST(Commands, GetAllIsEachSavedSettingsOwnGetThenOk) {
   ASSERT_EQ(lines.back(), (Fields{"OK", "ALL"}));
   lines.pop_back();
   // MODE, POTREF x2, POTGAIN x2, FILTER x4, DIP, DEV x36, ALIGN, VAR,
-  // RMCLAPSE, SENT x7, BAUD, ARM x3, PEND x2, SPEEDLAPSE, ROTDAMP, CALDATA.
-  EXPECT_EQ(lines.size(), 65u);
+  // RMCLAPSE, SENT x7, BAUD, ARM x3, PEND x2, SPEEDLAPSE, ROTDAMP, CALDATA,
+  // ALERTS, HBT.
+  EXPECT_EQ(lines.size(), 67u);
   int dev = 0;
   for (const Fields& line : lines) {
     ASSERT_FALSE(line.empty());

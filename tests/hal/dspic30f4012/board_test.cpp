@@ -268,7 +268,7 @@ TEST_F(BoardTest, GetAllAnswersEveryLineThenTheNextCommandAtEitherSpeed) {
     const auto dip = std::find(all.begin(), all.end(), "$PKMZR,DIP,53.00");
     ASSERT_NE(dip, all.end()) << baud;
     all.erase(dip);
-    ASSERT_EQ(all.size(), 66u) << baud << ": " << ::testing::PrintToString(a.replies);  // 65 settings and OK,ALL
+    ASSERT_EQ(all.size(), 68u) << baud << ": " << ::testing::PrintToString(a.replies);  // 67 settings and OK,ALL
     EXPECT_EQ(all.front(), "$PKMZR,MODE,VECTOR");
     EXPECT_EQ(all[47], "$PKMZR,VAR,,NONE");  // as stored, whatever RMC says
     EXPECT_EQ(all.back(), "$PKMZR,OK,ALL");
