@@ -338,8 +338,9 @@ class VoyageScripts(unittest.TestCase):
         acns = bam.load_acns(os.path.join(self.DATA, "bam_voyage_acn.rx.csv"))
         self.assertEqual([(t, a["key"], a["command"]) for t, _, a in acns],
                          [(33000, ("KMZ", 10004, 1), "Q"), (110000, ("KMZ", 10001, 1), "A"),
-                          (155000, ("KMZ", 10001, 1), "S"), (214000, ("KMZ", 10001, 1), "Q"),
-                          (216000, ("KMZ", 10001, 1), "A"), (285000, ("KMZ", 10001, 1), "O")])
+                          (155000, ("KMZ", 10001, 1), "S"), (217000, ("KMZ", 10001, 1), "Q"),
+                          (219000, ("KMZ", 10001, 1), "A"), (283000, (None, 0, None), "S"),
+                          (285000, ("KMZ", 10001, 1), "O")])
 
     def test_bad_script(self):
         acns = {t: a for t, _, a in bam.load_acns(os.path.join(self.DATA, "bam_voyage_bad_acn.rx.csv"))}
