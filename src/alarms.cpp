@@ -8,33 +8,32 @@ namespace compass {
 COMPASS_NOINLINE void AlarmSet::set(Alarm a, bool active, uint32_t now_ms) {
   const uint8_t i = static_cast<uint8_t>(a);
   const uint8_t bit = mask(a);
+  const uint8_t w = static_cast<uint8_t>(bit & kWarningMask);  // 0 for a caution
   const uint16_t age = sent_age_ms(i, now_ms);
   if (age >= kAlarmChangeMinMs) {
     change_sent_ = static_cast<uint8_t>(change_sent_ & ~bit);  // the spacing is over: before the age can wrap
   }
   if (((active_ & bit) != 0) != active) {
     // BAM: raised from normal, a fresh alert (escalation 0); from U, the
-    // same one active again. Cleared: a warning not acknowledged (nor
-    // taken over) is latched, rectified-unacknowledged.
-    if (i < kWarningCount) {
-      const bool latch = !active && !(acknowledged_ & bit) && !warning_bit(i, kTransferred);
-      if (active && !warning_bit(i, kLatched)) escalation_ = static_cast<uint8_t>(escalation_ & ~(0xFu << (4 * i)));
-      set_warning_bit(i, kSilenced, false);
-      set_warning_bit(i, kTransferred, false);
-      set_warning_bit(i, kLatched, latch);
-    }
+    // same one active again. Cleared: a warning neither acknowledged nor
+    // taken over is latched, rectified-unacknowledged. Silence and
+    // transfer end with the condition.
+    const bool latch = !active && !(acknowledged_ & bit) && !warning_bits(bit, kTransferred);
+    if (active && !warning_bits(bit, kLatched)) set_escalation(i, 0);
+    warning_bits_ = static_cast<uint8_t>((warning_bits_ & ~(w | w << kTransferred | w << kLatched)) |
+                                         (latch ? w << kLatched : 0));
     active_ = static_cast<uint8_t>(active ? active_ | bit : active_ & ~bit);
     changed_ = static_cast<uint8_t>(changed_ | bit);
     acknowledged_ = static_cast<uint8_t>(acknowledged_ & ~bit);  // a new condition
     changed_ms_[i] = now_ms;
-  } else if (active && i < kWarningCount && !(changed_ & bit) && !(acknowledged_ & bit) &&
-             !warning_bit(i, kTransferred) && age >= kWarningRepeatMs) {
+  } else if ((w & active_ & ~(changed_ | acknowledged_)) != 0 && !warning_bits(bit, kTransferred) &&
+             age >= kWarningRepeatMs) {
     // BAM's repetition of a warning left unacknowledged (V or S): V again,
     // escalation + 1, held at 9. With ALR an active alarm is announced
     // every 30 s, so its age never reaches this.
     const uint8_t e = escalation(a);
-    escalation_ = static_cast<uint8_t>((escalation_ & ~(0xFu << (4 * i))) | (uint8_t(e < 9 ? e + 1 : 9) << (4 * i)));
-    set_warning_bit(i, kSilenced, false);
+    set_escalation(i, static_cast<uint8_t>(e < 9 ? e + 1 : 9));
+    warning_bits_ = static_cast<uint8_t>(warning_bits_ & ~w);
     changed_ = static_cast<uint8_t>(changed_ | bit);
     changed_ms_[i] = now_ms;
   }
@@ -43,9 +42,8 @@ COMPASS_NOINLINE void AlarmSet::set(Alarm a, bool active, uint32_t now_ms) {
 void AlarmSet::announced(Alarm a, uint32_t now_ms, bool bam) {
   const uint8_t i = static_cast<uint8_t>(a);
   const uint8_t bit = mask(a);
-  if (bam && ((changed_ & bit) || revision_[i] == 0)) {
-    revision_[i] = static_cast<uint8_t>(revision_[i] >= 99 ? 1 : revision_[i] + 1);
-  }
+  uint8_t& r = revision_[i];
+  if (bam && ((changed_ & bit) || r == 0)) r = static_cast<uint8_t>(r >= 99 ? 1 : r + 1);
   change_sent_ = static_cast<uint8_t>((changed_ & bit) ? change_sent_ | bit : change_sent_ & ~bit);
   changed_ = static_cast<uint8_t>(changed_ & ~bit);
   requested_ = static_cast<uint8_t>(requested_ & ~bit);
@@ -54,23 +52,19 @@ void AlarmSet::announced(Alarm a, uint32_t now_ms, bool bam) {
 
 uint8_t AlarmSet::unannounced() const {
   uint8_t m = 0;
-  for (uint8_t i = 0; i < kAlarmCount; ++i) {
-    if (revision_[i] == 0) m = static_cast<uint8_t>(m | (1u << i));
-  }
+  for (uint8_t i = 0; i < kAlarmCount; ++i) m = static_cast<uint8_t>(m | (revision_[i] == 0 ? 1u << i : 0u));
   return static_cast<uint8_t>(m & listed_mask());
 }
 
 char AlarmSet::state(Alarm a) const {
-  const uint8_t i = static_cast<uint8_t>(a);
-  if (!active(a)) return warning_bit(i, kLatched) ? 'U' : 'N';
-  if (i >= kWarningCount) return 'A';  // a caution: active
-  if (warning_bit(i, kTransferred)) return 'O';
-  if (acknowledged(a)) return 'A';
-  return warning_bit(i, kSilenced) ? 'S' : 'V';
+  const uint8_t bit = mask(a);
+  if (!(active_ & bit)) return warning_bits(bit, kLatched) ? 'U' : 'N';
+  if (warning_bits(bit, kTransferred)) return 'O';
+  if ((acknowledged_ & bit) || !(bit & kWarningMask)) return 'A';  // a caution: active
+  return warning_bits(bit, 0) ? 'S' : 'V';
 }
 
 bool AlarmSet::command(Alarm a, char command, uint32_t now_ms) {
-  const uint8_t i = static_cast<uint8_t>(a);
   const uint8_t bit = mask(a);
   const char s = state(a);
   if (s == 'N') return false;
@@ -78,22 +72,20 @@ bool AlarmSet::command(Alarm a, char command, uint32_t now_ms) {
     requested_ = static_cast<uint8_t>(requested_ | bit);
     return true;
   }
-  // A caution has no acknowledgement, silence or transfer (§3).
-  if (i >= kWarningCount) return false;
-  if (command == 'A') {
-    if (s == 'A') return false;
-    set_warning_bit(i, kLatched, false);  // U: normal
-    if (s == 'U') escalation_ = static_cast<uint8_t>(escalation_ & ~(0xFu << (4 * i)));
-    acknowledged_ = static_cast<uint8_t>(s == 'U' ? acknowledged_ : acknowledged_ | bit);
-  } else if (command == 'S') {
-    if (s != 'V') return false;
-  } else {  // O
-    if (s == 'O' || s == 'U') return false;
+  // §3: A from V, S, O or U; S from V; O from V, S or A. A caution has no
+  // acknowledgement, silence or transfer.
+  const bool allowed = (bit & kWarningMask) != 0 &&
+                       (command == 'A' ? s != 'A' : (command == 'S' ? s == 'V' : s != 'O' && s != 'U'));
+  if (!allowed) return false;
+  if (command == 'A' && s == 'U') {
+    set_escalation(static_cast<uint8_t>(a), 0);  // rectified and acknowledged: normal
+  } else if (command == 'A') {
+    acknowledged_ = static_cast<uint8_t>(acknowledged_ | bit);
   }
-  set_warning_bit(i, kSilenced, command == 'S');
-  set_warning_bit(i, kTransferred, command == 'O');
+  warning_bits_ = static_cast<uint8_t>((warning_bits_ & ~(bit | bit << kTransferred | bit << kLatched)) |
+                                       (command == 'S' ? bit : (command == 'O' ? bit << kTransferred : 0)));
   changed_ = static_cast<uint8_t>(changed_ | bit);
-  changed_ms_[i] = now_ms;
+  changed_ms_[static_cast<uint8_t>(a)] = now_ms;
   return true;
 }
 

@@ -108,13 +108,13 @@ bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& a
   if (cursor_ == kHdg) {
     ++cursor_;
     if (bam) {
-      // A period begins when its number's parity changes: ALC's 30 s, HBT's interval.
-      const uint8_t phase = static_cast<uint8_t>(((now_ms / kAlcPeriodMs) & 1u ? kAlcPhase : 0) |
-                                                 ((now_ms / (uint32_t{s.hbt_s} * 1000u)) & 1u ? kHbtPhase : 0));
+      // A period begins when its number's parity changes: ALC's 30 s (bit
+      // 0), HBT's interval (bit 1); each then waits in pending_ (bits 6, 7).
+      const uint8_t phase = static_cast<uint8_t>(((now_ms / kAlcPeriodMs) & 1u) |
+                                                 (((now_ms / (uint32_t{s.hbt_s} * 1000u)) & 1u) << 1));
       const uint8_t begun = static_cast<uint8_t>((phase ^ bam_bits_) & (kAlcPhase | kHbtPhase));
       bam_bits_ = static_cast<uint8_t>(bam_bits_ ^ begun);
-      pending_ = static_cast<uint8_t>(pending_ | (begun & kAlcPhase ? kAlcPending : 0) |
-                                      (begun & kHbtPhase ? kHbtPending : 0));
+      pending_ = static_cast<uint8_t>(pending_ | begun << 6);
     }
     if (hdg_due_) {
       hdg_sent_ = true;
@@ -129,12 +129,7 @@ bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& a
     const bool utc_known = utc.known();
     const uint32_t utc_cs = utc_known ? utc.at(alarms.changed_ms(a)) : 0;
     alarms.announced(a, now_ms, bam);
-    if (bam) {
-      const uint8_t i = static_cast<uint8_t>(a);
-      const AlfData d{alarms.next_alf_sequence(), utc_known, utc_cs, i < kWarningCount, alarms.state(a),
-                      static_cast<uint8_t>(alarm_number(a)), alarms.revision(a), alarms.escalation(a), alarm_text(a)};
-      return build_alf(b, d);
-    }
+    if (bam) return build_alf(b, alarms, a, utc_known, utc_cs);
     return build_alr(b, utc_known, utc_cs, alarm_number(a), active, alarms.acknowledged(a), alarm_text(a));
   }
   // Of those waiting, the one due again soonest (earliest deadline first:
@@ -167,21 +162,14 @@ bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& a
 // sentences, in two slots.
 COMPASS_NOINLINE bool Outputs::next_bam(nmea::SentenceBuilder& b, AlarmSet& alarms, const Settings& s) {
   if ((pending_ & kAlcPending) != 0 && !alarms.announcing()) {
+    // Four entries a sentence: all five listed take two, 001-004 then 005.
     const uint8_t listed = alarms.listed_mask();
-    uint8_t count = 0;
-    for (uint8_t i = 0; i < kAlarmCount; ++i) count = static_cast<uint8_t>(count + ((listed >> i) & 1u));
-    const uint8_t total = count > kAlcEntriesPerSentence ? 2 : 1;
+    const bool two = listed == (1u << kAlarmCount) - 1u;
     const bool second = (bam_bits_ & kAlcSecondPart) != 0;
-    // The message's identifier: the next at its first sentence, the same at its second.
-    const uint8_t sequence = alarms.alc_sequence(!second);
-    if (second || total == 1) {
-      pending_ = static_cast<uint8_t>(pending_ & ~kAlcPending);
-      bam_bits_ = static_cast<uint8_t>(bam_bits_ & ~kAlcSecondPart);
-    } else {
-      bam_bits_ = static_cast<uint8_t>(bam_bits_ | kAlcSecondPart);
-    }
-    return build_alc(b, total, second ? 2 : 1, sequence, listed, second ? kAlcEntriesPerSentence : 0,
-                     alarms.revisions());
+    if (second || !two) pending_ = static_cast<uint8_t>(pending_ & ~kAlcPending);
+    bam_bits_ = static_cast<uint8_t>(second ? bam_bits_ & ~kAlcSecondPart : bam_bits_ | (two ? kAlcSecondPart : 0));
+    return build_alc(b, two ? 2 : 1, second ? 2 : 1, alarms.alc_sequence(!second),
+                     second ? 0x10u : (two ? 0x0Fu : listed), alarms.revisions());
   }
   if ((pending_ & kHbtPending) != 0) {
     pending_ = static_cast<uint8_t>(pending_ & ~kHbtPending);

@@ -93,42 +93,37 @@ bool build_alr(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs, uint16
   return b.finish();
 }
 
-bool build_alf(nmea::SentenceBuilder& b, const AlfData& d) {
+bool build_alf(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool utc_known, uint32_t utc_cs) {
   b.start(kTalker, word::kAlf);
   b.digits_field(1, 1);
   b.digits_field(1, 1);
-  b.digits_field(d.sequence, 1);
-  utc_field(b, d.utc_known, d.utc_cs);
+  b.digits_field(alarms.next_alf_sequence(), 1);
+  utc_field(b, utc_known, utc_cs);
   b.char_field('B');
-  b.char_field(d.warning ? 'W' : 'C');
-  b.char_field(d.state);
-  alert_id_fields(b, 10000 + int32_t{d.number});
+  b.char_field(static_cast<uint8_t>(a) < kWarningCount ? 'W' : 'C');
+  b.char_field(alarms.state(a));
+  alert_id_fields(b, 10000 + int32_t{alarm_number(a)});
   b.digits_field(1, 1);
-  b.digits_field(d.revision, 1);
-  b.digits_field(d.escalation, 1);
-  b.text_field(d.text);
+  b.digits_field(alarms.revision(a), 1);
+  b.digits_field(alarms.escalation(a), 1);
+  b.text_field(alarm_text(a));
   return b.finish();
 }
 
-bool build_alc(nmea::SentenceBuilder& b, uint8_t total, uint8_t number, uint8_t sequence, uint8_t listed,
-               uint8_t skip, const uint8_t revisions[]) {
+bool build_alc(nmea::SentenceBuilder& b, uint8_t total, uint8_t number, uint8_t sequence, uint8_t entries,
+               const uint8_t revisions[]) {
   b.start(kTalker, word::kAlc);
   b.digits_field(total, 2);
   b.digits_field(number, 2);
   b.digits_field(sequence, 2);
-  uint8_t entries = 0;
-  uint8_t seen = 0;
+  uint8_t count = 0;
+  for (uint8_t m = entries; m != 0; m = static_cast<uint8_t>(m >> 1)) count = static_cast<uint8_t>(count + (m & 1u));
+  b.digits_field(count, 1);
   for (uint8_t i = 0; i < kAlarmCount; ++i) {
-    if ((listed & (1u << i)) != 0 && seen++ >= skip && entries < kAlcEntriesPerSentence) ++entries;
-  }
-  b.digits_field(entries, 1);
-  seen = 0;
-  for (uint8_t i = 0; i < kAlarmCount && entries != 0; ++i) {
-    if ((listed & (1u << i)) == 0 || seen++ < skip) continue;
+    if ((entries & (1u << i)) == 0) continue;
     alert_id_fields(b, 10001 + int32_t{i});
     b.digits_field(1, 1);
     b.digits_field(revisions[i], 1);
-    --entries;
   }
   return b.finish();
 }

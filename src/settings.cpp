@@ -24,6 +24,12 @@ COMPASS_NOINLINE uint32_t rate_x1000(uint8_t length, uint16_t period) {
   return period == 0 ? 0 : uint32_t{length} * 1000000u / period;
 }
 
+// The alerts' periodic bytes a second, x1000 (as rate_x1000 gives them):
+// ALR's five every 30 s; BAM's ALC and two warnings' repetitions, HBT apart.
+constexpr uint32_t kAlrX1000 = kAlarmCount * (uint32_t{kMaxAlrLength} * 1000000u / kAlarmRepeatMs);
+constexpr uint32_t kBamX1000 = uint32_t{kMaxAlcLength} * 1000000u / kAlcPeriodMs +
+                               kWarningCount * (uint32_t{kMaxAlfLength} * 1000000u / kWarningRepeatMs);
+
 // HBT's `length` bytes every HBT seconds, x1000, rounded up (HBT is held to 1..255).
 uint32_t hbt_x1000(uint8_t length, const Settings& s) {
   const uint16_t t = s.hbt_s != 0 ? s.hbt_s : 1;
@@ -80,7 +86,7 @@ SettingsError sentences_fit(const Settings& s, uint32_t baud) {
   uint32_t due_x1000 = 0;
   for (uint8_t i = 1; i < kSlotKinds; ++i) due_x1000 += rate_x1000(1, s.sentence_period_ms[i]);
   // BAM: ALC's two sentences every 30 s, HBT's one (docs/alerts.md §5).
-  if (s.alerts == AlertLanguage::kBam) due_x1000 += rate_x1000(2, kAlcPeriodMs) + hbt_x1000(1, s);
+  if (s.alerts == AlertLanguage::kBam) due_x1000 += 2u * 1000000u / kAlcPeriodMs + hbt_x1000(1, s);
   if (due_x1000 > rate_x1000(1, slots_every_cycle(baud) ? s.control_period_ms : s.sentence_period_ms[kHdgPeriod])) {
     return SettingsError::kSlots;
   }
@@ -93,10 +99,7 @@ uint32_t sentence_bytes_per_second(const Settings& s) {
                                                        kMaxRawLength};
   // The alerts' periodic sentences at their longest: ALR's 30 s repeat of
   // every alarm, or BAM's ALC and HBT and the warnings' 60 s repetition.
-  uint32_t x1000 = s.alerts == AlertLanguage::kBam
-                       ? rate_x1000(kMaxAlcLength, kAlcPeriodMs) + hbt_x1000(kMaxHbtLength, s) +
-                             kWarningCount * rate_x1000(kMaxAlfLength, kWarningRepeatMs)
-                       : kAlarmCount * rate_x1000(kMaxAlrLength, kAlarmRepeatMs);
+  uint32_t x1000 = s.alerts == AlertLanguage::kBam ? kBamX1000 + hbt_x1000(kMaxHbtLength, s) : kAlrX1000;
   for (uint8_t i = 0; i < kSentenceKinds; ++i) x1000 += rate_x1000(kLengths[i], s.sentence_period_ms[i]);
   return (x1000 + 999u) / 1000u;
 }

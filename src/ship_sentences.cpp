@@ -80,24 +80,34 @@ COMPASS_NOINLINE void take_rmc_time_and_variation(const nmea::Sentence& s, uint3
 // ACN (docs/alerts.md §1, §3): 1 time, 2 mnemonic, 3 identifier, 4
 // instance, 5 command, 6 status flag. An invalid one, or another source's
 // alert, is ignored (r.alert_command stays 0). Its own frame, beside the
-// other kinds'.
+// other kinds'; the time is only checked (hhmmss[.ss], null allowed), by
+// parse_fixed called from here, not through parse_utc: that path would be
+// the firmware's deepest.
+// hhmmss, or hhmmss.s[s]: hh 00-23, mm 00-59, ss 00-60.
+bool acn_time_ok(const char* t, uint8_t n) {
+  if (n < 6 || n == 7 || n > 9 || (n > 6 && t[6] != '.')) return false;
+  for (uint8_t i = 0; i < n; ++i) {
+    if (i != 6 && (t[i] < '0' || t[i] > '9')) return false;
+  }
+  return (t[0] < '2' || (t[0] == '2' && t[1] < '4')) && t[2] < '6' && (t[4] < '6' || (t[4] == '6' && t[5] == '0'));
+}
+
 COMPASS_NOINLINE void read_acn(const nmea::Sentence& s, ShipSentenceResult& r) {
-  uint32_t cs = 0;
   int32_t id = 0, instance = 0;
-  const char command = s.length[5] == 1 ? s.line[s.at[5]] : '\0';
-  if (s.count != 7 || s.too_many || (!s.empty(1) && !parse_utc(s.field(1), cs)) || !letter(s, 6, 'C') ||
-      (command != 'A' && command != 'Q' && command != 'O' && command != 'S') || !parse_fixed(s, 3, 0, id) ||
+  const char command = s.line[s.at[5]];
+  if (s.count != 7 || !letter(s, 6, 'C') || s.length[5] != 1 ||
+      (command != 'A' && command != 'Q' && command != 'O' && command != 'S') ||
+      (!s.empty(1) && !acn_time_ok(s.line + s.at[1], s.length[1])) || !parse_fixed(s, 3, 0, id) ||
       (!s.empty(4) && (!parse_fixed(s, 4, 0, instance) || instance < 1 || instance > 999999))) {
     return;
   }
-  uint8_t target = kAcnNotOurs;
+  uint8_t target = kAcnEveryAlert;
   if (s.empty(2)) {
     if (id != 0) return;  // a standardized alert: the unit has none
-    target = kAcnEveryAlert;
   } else {
     if (!s.is(2, word::kKmz) || id < 10000 || id > 9999999) return;  // another source's, or not an identifier
-    const int32_t n = id - 10001;
-    if (n >= 0 && n < kAlarmCount && instance == 1) target = static_cast<uint8_t>(n);
+    const uint32_t k = static_cast<uint32_t>(id - 10001);
+    target = k < kAlarmCount && instance == 1 ? static_cast<uint8_t>(k) : uint8_t{kAcnNotOurs};
   }
   r.alert_command = command;
   r.alert = AlertCommand{id, instance, target};

@@ -84,7 +84,7 @@ class AlarmSet {
     return i < kWarningCount ? static_cast<uint8_t>((escalation_ >> (4 * i)) & 0xFu) : uint8_t{0};
   }
   // The alerts not normal (active, or rectified and not acknowledged): ALC's.
-  uint8_t listed_mask() const { return static_cast<uint8_t>(active_ | (warning_bits_ >> kLatched)); }
+  uint8_t listed_mask() const { return static_cast<uint8_t>(active_ | (warning_bits_ >> 4)); }
   // A change or a requested repeat waits to be announced: ALC waits for it,
   // so that it lists what the ALFs last said.
   bool announcing() const { return (changed_ | requested_ | unannounced()) != 0; }
@@ -106,14 +106,20 @@ class AlarmSet {
 
  private:
   static uint8_t mask(Alarm a) { return static_cast<uint8_t>(1u << static_cast<uint8_t>(a)); }
-  // warning_bits_: for the warnings (alarms 0 and 1), two bits each of
-  // silenced (S), responsibility transferred (O) and latched (rectified,
-  // not yet acknowledged: U).
-  static constexpr uint8_t kSilenced = 0, kTransferred = 2, kLatched = 4;
-  bool warning_bit(uint8_t i, uint8_t kind) const { return i < kWarningCount && (warning_bits_ >> (kind + i)) & 1u; }
-  void set_warning_bit(uint8_t i, uint8_t kind, bool on) {
-    const uint8_t bit = static_cast<uint8_t>(1u << (kind + i));
-    warning_bits_ = static_cast<uint8_t>(on ? warning_bits_ | bit : warning_bits_ & ~bit);
+  // warning_bits_: for the warnings (alarms 0 and 1, their bits in
+  // kWarningMask), the bits of those silenced (S), those whose
+  // responsibility was transferred (O, << 2) and those latched (rectified,
+  // not yet acknowledged: U, << 4). A caution's bit masked by kWarningMask
+  // is 0: none of them.
+  static constexpr uint8_t kWarningMask = (1u << kWarningCount) - 1u;
+  static constexpr uint8_t kTransferred = 2, kLatched = 4;
+  static_assert(kWarningCount == 2, "two bits a kind in warning_bits_");
+  uint8_t warning_bits(uint8_t bit, uint8_t shift) const {
+    return static_cast<uint8_t>(warning_bits_ & ((bit & kWarningMask) << shift));
+  }
+  void set_escalation(uint8_t i, uint8_t e) {
+    const uint8_t at = static_cast<uint8_t>(4u * i);
+    escalation_ = static_cast<uint8_t>((escalation_ & ~(0xFu << at)) | (e << at));
   }
   // Listed, and never announced since power-up (ALR was in force).
   uint8_t unannounced() const;

@@ -500,10 +500,8 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     const AlertCommand& c = r.alert;
     bool refused = c.target == kAcnNotOurs;
     for (uint8_t i = 0; i < kAlarmCount; ++i) {
-      if (c.target == kAcnEveryAlert) {
-        (void)alarms_.command(static_cast<Alarm>(i), r.alert_command, now);
-      } else if (c.target == i) {
-        refused = !alarms_.command(static_cast<Alarm>(i), r.alert_command, now);
+      if ((c.target == i || c.target == kAcnEveryAlert) && !alarms_.command(static_cast<Alarm>(i), r.alert_command, now)) {
+        refused = refused || c.target == i;
       }
     }
     if (!refused) return;

@@ -4,6 +4,7 @@
 
 #include <stdint.h>
 
+#include "compass/alarms.h"
 #include "compass/nmea.h"
 
 namespace compass {
@@ -46,28 +47,17 @@ bool build_alr(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs, uint16
                bool active, bool acknowledged, const char* text);
 // BAM (docs/alerts.md §1). ALF - alert sentence, one sentence of one:
 //   $HCALF,1,1,x,hhmmss.ss,B,a,a,KMZ,1000n,1,x.x,x,c--c*hh
-// the message identifier (0-9), UTC of the last change (null before any),
-// category B, priority (W warning, C caution), state (V S A O U N), the
-// unit's mnemonic, identifier 10000 + the alarm's number, instance 1, the
-// revision counter (1-99), the escalation counter (0-9), the title.
-struct AlfData {
-  uint8_t sequence;
-  bool utc_known;
-  uint32_t utc_cs;
-  bool warning;
-  char state;
-  uint8_t number;  // 1..5
-  uint8_t revision;
-  uint8_t escalation;
-  const char* text;
-};
-bool build_alf(nmea::SentenceBuilder& b, const AlfData& d);
+// the message identifier (0-9, the next of `alarms`), UTC of the last
+// change (null before any), category B, priority (W warning, C caution),
+// state (V S A O U N), the unit's mnemonic, identifier 10000 + the alarm's
+// number, instance 1, the revision counter (1-99), the escalation counter
+// (0-9), the title: alarm `a` as `alarms` holds it.
+bool build_alf(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool utc_known, uint32_t utc_cs);
 // ALC - cyclic alert list: $HCALC,xx,xx,xx,x.x[,KMZ,1000n,1,rr]...*hh, the
-// alerts of `listed` (bit i: alarm i) from the `skip`-th, at most
-// kAlcEntriesPerSentence, at `revisions`; sentence `number` of `total`.
-constexpr uint8_t kAlcEntriesPerSentence = 4;
-bool build_alc(nmea::SentenceBuilder& b, uint8_t total, uint8_t number, uint8_t sequence, uint8_t listed,
-               uint8_t skip, const uint8_t revisions[]);
+// alerts of `entries` (bit i: alarm i; at most four) at `revisions`;
+// sentence `number` of `total`.
+bool build_alc(nmea::SentenceBuilder& b, uint8_t total, uint8_t number, uint8_t sequence, uint8_t entries,
+               const uint8_t revisions[]);
 // ARC - alert command refused: $HCARC,,KMZ,x.x,x.x,c*hh, no release time,
 // the refused ACN's identifier and instance (0: null) and its command.
 bool build_arc(nmea::SentenceBuilder& b, int32_t identifier, int32_t instance, char command);

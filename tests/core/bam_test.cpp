@@ -42,52 +42,73 @@ std::vector<std::string> fields_of(const nmea::SentenceBuilder& b, const char* a
   return f;
 }
 
+// An alarm set whose alarm `a` changed `changes` times (the first raises
+// it), each change announced with BAM: its revision is `changes`.
+AlarmSet changed(Alarm a, int changes) {
+  AlarmSet s;
+  uint32_t t = 0;
+  for (int k = 0; k < changes; ++k) {
+    t += 2000;
+    s.set(a, k % 2 == 0, t);
+    s.announced(a, t, true);
+  }
+  return s;
+}
+
 TEST(BamSentences, AlfFieldByField) {
   nmea::SentenceBuilder b;
   // 001 SENSOR LOST, a warning, active-unacknowledged, its first ALF, at 12:34:56.78.
   const uint32_t cs = ((12u * 60u + 34u) * 60u + 56u) * 100u + 78u;
-  ASSERT_TRUE(build_alf(b, AlfData{3, true, cs, true, 'V', 1, 1, 0, "SENSOR LOST"}));
+  AlarmSet w = changed(Alarm::kFrontEndLost, 1);
+  ASSERT_TRUE(build_alf(b, w, Alarm::kFrontEndLost, true, cs));
   const std::vector<std::string> f = fields_of(b, "HCALF");
-  const std::vector<std::string> want = {"1",   "1",     "3", "123456.78", "B", "W", "V",
+  const std::vector<std::string> want = {"1",   "1",     "0", "123456.78", "B", "W", "V",
                                          "KMZ", "10001", "1", "1",         "0", "SENSOR LOST"};
   EXPECT_EQ(f, want);  // 13 fields: total, number, message id, time, category, priority, state,
                        // mnemonic, identifier, instance, revision, escalation, title
-  // UTC not known: the time null; a caution's state A; two-digit revision.
-  ASSERT_TRUE(build_alf(b, AlfData{9, false, 0, false, 'A', 5, 42, 0, "HDG ACCURACY"}));
+  // The next message's identifier; UTC not known: the time null; a
+  // caution's state A; a two-digit revision.
+  AlarmSet c = changed(Alarm::kAccuracy, 41);
+  ASSERT_TRUE(build_alf(b, c, Alarm::kAccuracy, false, 0));
+  ASSERT_TRUE(build_alf(b, c, Alarm::kAccuracy, false, 0));
   const std::vector<std::string> g = fields_of(b, "HCALF");
-  EXPECT_EQ(g, (std::vector<std::string>{"1", "1", "9", "", "B", "C", "A", "KMZ", "10005", "1", "42", "0",
+  EXPECT_EQ(g, (std::vector<std::string>{"1", "1", "1", "", "B", "C", "A", "KMZ", "10005", "1", "41", "0",
                                           "HDG ACCURACY"}));
 }
 
 TEST(BamSentences, AlfLongestIsTheBudgetsFigure) {
-  // §5: the longest the unit sends, 004 NOT CALIBRATED at 23:59:59.99, revision 99, escalation 9.
+  // §5: the longest the unit sends, 004 NOT CALIBRATED at 23:59:59.99,
+  // message 9, revision 99 (a warning's W and escalation digit are as long
+  // as a caution's C and 0).
   nmea::SentenceBuilder b;
-  ASSERT_TRUE(build_alf(b, AlfData{9, true, 8639999u, true, 'V', 4, 99, 9, "NOT CALIBRATED"}));
+  AlarmSet s = changed(Alarm::kCalibration, 99);
+  for (int k = 0; k < 9; ++k) s.next_alf_sequence();
+  ASSERT_TRUE(build_alf(b, s, Alarm::kCalibration, true, 8639999u));
   EXPECT_EQ(b.size(), kMaxAlfLength);
   const std::string line(b.data(), b.size());
-  EXPECT_EQ(line.substr(0, line.find('*')), "$HCALF,1,1,9,235959.99,B,W,V,KMZ,10004,1,99,9,NOT CALIBRATED");
+  EXPECT_EQ(line.substr(0, line.find('*')), "$HCALF,1,1,9,235959.99,B,C,A,KMZ,10004,1,99,0,NOT CALIBRATED");
 }
 
 TEST(BamSentences, AlcFieldByField) {
   nmea::SentenceBuilder b;
   const uint8_t revisions[kAlarmCount] = {7, 1, 99, 12, 3};
   // No alert: `$HCALC,01,01,nn,0`.
-  ASSERT_TRUE(build_alc(b, 1, 1, 5, 0, 0, revisions));
+  ASSERT_TRUE(build_alc(b, 1, 1, 5, 0, revisions));
   EXPECT_EQ(fields_of(b, "HCALC"), (std::vector<std::string>{"01", "01", "05", "0"}));
   // 001 and 004: two entries of four fields each.
-  ASSERT_TRUE(build_alc(b, 1, 1, 42, 0b01001, 0, revisions));
+  ASSERT_TRUE(build_alc(b, 1, 1, 42, 0b01001, revisions));
   EXPECT_EQ(fields_of(b, "HCALC"), (std::vector<std::string>{"01", "01", "42", "2", "KMZ", "10001", "1", "7", "KMZ",
                                                               "10004", "1", "12"}));
   // Five: four in the first sentence (82 characters with two-digit
   // revisions), the fifth in the second, the same message identifier.
   const uint8_t wide[kAlarmCount] = {10, 11, 12, 13, 14};
-  ASSERT_TRUE(build_alc(b, 2, 1, 99, 0b11111, 0, wide));
+  ASSERT_TRUE(build_alc(b, 2, 1, 99, 0b01111, wide));
   EXPECT_EQ(b.size(), 82u);
   EXPECT_EQ(fields_of(b, "HCALC"),
             (std::vector<std::string>{"02", "01", "99", "4", "KMZ", "10001", "1", "10", "KMZ", "10002", "1", "11",
                                       "KMZ", "10003", "1", "12", "KMZ", "10004", "1", "13"}));
   const uint8_t first = b.size();
-  ASSERT_TRUE(build_alc(b, 2, 2, 99, 0b11111, kAlcEntriesPerSentence, wide));
+  ASSERT_TRUE(build_alc(b, 2, 2, 99, 0b10000, wide));
   EXPECT_EQ(fields_of(b, "HCALC"), (std::vector<std::string>{"02", "02", "99", "1", "KMZ", "10005", "1", "14"}));
   EXPECT_EQ(first + b.size(), kMaxAlcLength);
 }
