@@ -483,21 +483,27 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     const CommandAction a = handle_line(line, n, context, reply);
     if (reply.size() != 0) queue(reply);
     if (a != CommandAction::kShipSentence) return a;
-    // The alerts' commands of the language in force: ACK with ALR, ACN with BAM.
-    const bool bam = settings_.alerts == AlertLanguage::kBam;
-    if (context.ship.acknowledged != 0 && !bam) alarms_.acknowledge(context.ship.acknowledged);
-    if (context.ship.alert_command != 0 && bam) alert_command(context.ship, now, reply);
-    if (context.ship.fix) take_fix(context.ship.gnss, now);
+    ship_input(context.ship, now, reply);
     return CommandAction::kNone;
   }
 
-  // An ACN (BAM), as docs/alerts.md §3's table allows it; a refusal is
-  // answered with ARC at once, as a command's reply (the transmitter had
-  // room for one when the line was read). Identifier 0 acts on every alert
-  // that allows the command, and refuses none.
-  // `reply`: input_line's, empty after another talker's sentence.
-  COMPASS_NOINLINE void alert_command(const ShipSentenceResult& r, uint32_t now, nmea::SentenceBuilder& reply) {
+  // An ACN (BAM) is taken as docs/alerts.md §3's table allows it; a
+  // refusal is answered with ARC at once, as a command's reply (the
+  // transmitter had room for one when the line was read), in `reply`,
+  // input_line's, empty after another talker's sentence. Identifier 0 acts
+  // on every alert that allows the command, and refuses none.
+  // What another talker's sentence gave: a fix, or the alerts' commands of
+  // the language in force (ACK with ALR, ACN with BAM). Out of line:
+  // input_line's frame is the deepest path's first.
+  COMPASS_NOINLINE void ship_input(const ShipSentenceResult& r, uint32_t now, nmea::SentenceBuilder& reply) {
+    if (r.fix) take_fix(r.gnss, now);
+    const bool bam = settings_.alerts == AlertLanguage::kBam;
+    if (!bam) {
+      if (r.acknowledged != 0) alarms_.acknowledge(r.acknowledged);
+      return;
+    }
     const AlertCommand& c = r.alert;
+    if (r.alert_command == 0) return;
     bool refused = c.target == kAcnNotOurs;
     for (uint8_t i = 0; i < kAlarmCount; ++i) {
       if ((c.target == i || c.target == kAcnEveryAlert) && !alarms_.command(static_cast<Alarm>(i), r.alert_command, now)) {
