@@ -143,7 +143,7 @@ class AtSea(unittest.TestCase):
                 inside = True
             if inside and body.startswith("PKMZR,") and not body.startswith(("PKMZR,OK,", "PKMZR,CAL,")):
                 answers.append(body[len("PKMZR,"):])
-        self.assertEqual(len(answers), 65)
+        self.assertEqual(len(answers), 67)
         backup = os.path.join(self.dir.name, "leg.json")
         with open(backup, "w") as f:
             import json

@@ -313,10 +313,10 @@ class BackupRestore(LiveUnit):
         saved = os.path.join(self.dir.name, "unit.json")
         p = tool("--port", self.pty, "backup", saved)
         self.assertEqual(p.returncode, 0, p.stderr)
-        self.assertIn(f"65 settings of firmware ", p.stdout)
+        self.assertIn(f"67 settings of firmware ", p.stdout)
         with open(saved) as f:
             record = json.load(f)
-        self.assertEqual(len(record["answers"]), 65)
+        self.assertEqual(len(record["answers"]), 67)
         self.assertRegex(record["time"], r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ$")
         for line in ("DIP,60.50", "DEV,9,-2.5", "VAR,-3.0,HAND", "ARM,Z,4.0", "SENT,HDT,2000", "PEND,ZETA,0.55",
                      "FILTER,VHDG,4", "CALDATA,120,-80,526348,-24787,506966", "SENT,RAW,6000"):
@@ -327,7 +327,7 @@ class BackupRestore(LiveUnit):
         p = tool("--port", self.pty, "restore", saved, "--yes")
         print(p.stdout)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
-        self.assertIn("65 settings restored", p.stdout)
+        self.assertIn("67 settings restored", p.stdout)
         self.assertIn("saved", p.stdout)
         self.assertEqual(self.all_lines()["answers"], record["answers"])
 

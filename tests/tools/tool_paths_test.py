@@ -327,7 +327,7 @@ class Restore(Case):
         self.assertIn(f"the unit's own settings first: {keep}", out)
         self.assertIn("the line goes to 4800 baud (from 38400) at the restart?", out)
         self.assertIn("not saved: restarting the unit on its saved settings (REBOOT)", err)
-        self.assertIn("the unit is back on its saved settings: GET,ALL as before (65 lines)", err)
+        self.assertIn("the unit is back on its saved settings: GET,ALL as before (67 lines)", err)
         with open(keep) as f:
             self.assertEqual(json.load(f)["answers"], self.before["answers"])
         # At 38400 still: the old speed is the one saved.

@@ -282,7 +282,7 @@ class CommissioningPage(unittest.TestCase):
         time.sleep(0.5)
         with open(path) as f:
             record = json.load(f)
-        self.assertEqual(len(record["answers"]), 65)
+        self.assertEqual(len(record["answers"]), 67)
         arm_z = next(a for a in record["answers"] if a.startswith("ARM,Z,"))
         # The unit changed and saved; then the backup back through the page.
         self.unlock()
