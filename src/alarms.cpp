@@ -36,26 +36,33 @@ COMPASS_NOINLINE bool AlarmMonitor::at_rail(uint16_t x_sum, uint16_t y_sum) {
   return x_sum <= kRailLowSum || y_sum <= kRailLowSum || x_sum >= kRailHighSum || y_sum >= kRailHighSum;
 }
 
+COMPASS_NOINLINE bool AlarmMonitor::lasted(uint16_t& since, uint16_t now, uint16_t after_ms) {
+  if (static_cast<uint16_t>(now - since) < after_ms) return false;
+  since = static_cast<uint16_t>(now - after_ms);
+  return true;
+}
+
 void AlarmMonitor::update(AlarmSet& alarms, const Settings& s, bool frontend_ok,
                           bool pendulum_fresh, uint16_t x_sum, uint16_t y_sum,
                           const ChainOutput& out, uint32_t now_ms, bool settings_unsaved,
                           bool accuracy_caution) {
+  const uint16_t now = static_cast<uint16_t>(now_ms);
   if (!started_) {
     started_ = true;
-    front_ok_ms_ = pendulum_fresh_ms_ = pendulum_changed_ms_ = field_ok_ms_ = now_ms;
+    front_ok_ms_ = pendulum_fresh_ms_ = pendulum_changed_ms_ = field_ok_ms_ = now;
   }
-  if (frontend_ok) front_ok_ms_ = now_ms;
-  alarms.set(Alarm::kFrontEndLost, now_ms - front_ok_ms_ >= kFrontEndLostAfterMs, now_ms);
+  if (frontend_ok) front_ok_ms_ = now;
+  alarms.set(Alarm::kFrontEndLost, lasted(front_ok_ms_, now, kFrontEndLostAfterMs), now_ms);
 
   if (pendulum_fresh) {
-    pendulum_fresh_ms_ = now_ms;
-    if (x_sum != last_x_ || y_sum != last_y_) pendulum_changed_ms_ = now_ms;
+    pendulum_fresh_ms_ = now;
+    if (x_sum != last_x_ || y_sum != last_y_) pendulum_changed_ms_ = now;
     last_x_ = x_sum;
     last_y_ = y_sum;
     have_reading_ = true;
   }
-  const bool silent = now_ms - pendulum_fresh_ms_ >= kPendulumSilentAfterMs;
-  const bool stuck = now_ms - pendulum_changed_ms_ >= kPendulumStuckAfterMs;
+  const bool silent = lasted(pendulum_fresh_ms_, now, kPendulumSilentAfterMs);
+  const bool stuck = lasted(pendulum_changed_ms_, now, kPendulumStuckAfterMs);
   alarms.set(Alarm::kPendulumFault, silent || stuck || (have_reading_ && at_rail(last_x_, last_y_)),
              now_ms);
 
@@ -64,8 +71,8 @@ void AlarmMonitor::update(AlarmSet& alarms, const Settings& s, bool frontend_ok,
   const bool field_ok = !vector || !calibrated || !out.heading_valid ||
                         (out.field_permille >= 1000 - kDisturbancePermille &&
                          out.field_permille <= 1000 + kDisturbancePermille);
-  if (field_ok) field_ok_ms_ = now_ms;
-  alarms.set(Alarm::kMagneticDisturbance, now_ms - field_ok_ms_ >= kDisturbedAfterMs, now_ms);
+  if (field_ok) field_ok_ms_ = now;
+  alarms.set(Alarm::kMagneticDisturbance, lasted(field_ok_ms_, now, kDisturbedAfterMs), now_ms);
   alarms.set(Alarm::kCalibration, settings_unsaved || (vector && !calibrated), now_ms);
   alarms.set(Alarm::kAccuracy, accuracy_caution, now_ms);
 }

@@ -59,7 +59,7 @@ void Outputs::update_rot(const ChainOutput& out, const Settings& s) {
     rot_seeded_ = false;
   }
   valid_run_ = out.heading_valid ? static_cast<uint8_t>(valid_run_ < 255 ? valid_run_ + 1 : 255) : 0;
-  previous_cdeg_ = out.heading_cdeg;
+  previous_cdeg_ = static_cast<uint16_t>(out.heading_cdeg);
   rot_valid_ = valid_run_ >= 8 && rot_seeded_;
   // 2^-12 cdeg per cycle to tenths of a degree per minute:
   // x 60000 / period / 10 / 4096.

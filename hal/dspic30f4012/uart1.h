@@ -251,9 +251,7 @@ class Uart1 {
     s_.rx_ring[head & kMask].store(c);
     if (is_start(c)) {  // date the line: the newest kStamps starts are kept
       const uint8_t in = s_.stamp_in.load();
-      const uint32_t now = Clock::now_ms();
-      s_.stamp_lo[in % kStamps].store(static_cast<uint16_t>(now));
-      s_.stamp_hi[in % kStamps].store(static_cast<uint16_t>(now >> 16));
+      s_.stamp_lo[in % kStamps].store(static_cast<uint16_t>(Clock::now_ms()));
       s_.stamp_index[in % kStamps].store(head);
       s_.stamp_in.store(static_cast<uint8_t>(in + 1u));
     }
@@ -266,10 +264,13 @@ class Uart1 {
 
   // When the line starting at ring index `start` began: its '$' stamp, or,
   // if that stamp was overwritten, the line's length in character times
-  // before now. Stamps of earlier starts are spent. A stamp is two 16-bit
-  // halves; the ISR may run between their reads, so a stamp counts only if
-  // its slot was not reused meanwhile (the ISR publishes s_.stamp_in last).
+  // before now. Stamps of earlier starts are spent. A stamp keeps the low
+  // 16 bits of the ms clock: the line's age is read modulo 65.536 s, which a
+  // talker's sentence (under a second on the line) never reaches. The ISR
+  // may reuse a slot while it is read, so a stamp counts only if its slot
+  // was not reused meanwhile (the ISR publishes s_.stamp_in last).
   static uint32_t stamp_for(uint8_t start, uint8_t length) {
+    const uint32_t now = Clock::now_ms();
     for (uint8_t guard = 0; guard < 2u * kStamps; ++guard) {
       const uint8_t in = s_.stamp_in.load();
       if (static_cast<uint8_t>(in - s_.stamp_out) > kStamps) {
@@ -279,13 +280,13 @@ class Uart1 {
       const uint8_t e = s_.stamp_out;
       const uint8_t k = e % kStamps;
       const uint8_t index = s_.stamp_index[k].load();
-      const uint32_t ms = (static_cast<uint32_t>(s_.stamp_hi[k].load()) << 16) | s_.stamp_lo[k].load();
+      const uint16_t age = static_cast<uint16_t>(static_cast<uint16_t>(now) - s_.stamp_lo[k].load());
       const bool intact = static_cast<uint8_t>(s_.stamp_in.load() - e) <= kStamps;
       s_.stamp_out = static_cast<uint8_t>(e + 1u);
-      if (intact && index == start) return ms;
+      if (intact && index == start) return now - age;
     }
     // 10 bits a character, rounded up.
-    return Clock::now_ms() - (uint32_t{length} + 2u) * 10000u / baud_ - 1u;
+    return now - (uint32_t{length} + 2u) * 10000u / baud_ - 1u;
   }
 
   static constexpr uint8_t kStamps = 4;
@@ -296,8 +297,7 @@ class Uart1 {
     IsrCell<uint8_t> tx_ring[kRingBytes];
     IsrCell<uint8_t> rx_ring[kRingBytes];
     UartCounters counters;
-    IsrCell<uint16_t> stamp_lo[kStamps];  // '$' arrival times: the ISR fills, the main loop spends
-    IsrCell<uint16_t> stamp_hi[kStamps];
+    IsrCell<uint16_t> stamp_lo[kStamps];  // '$' arrival times, ms mod 2^16: the ISR fills, the main loop spends
     IsrCell<uint8_t> stamp_index[kStamps];
     IsrCell<uint8_t> tx_head;  // main loop writes
     IsrCell<uint8_t> tx_tail;  // TX interrupt writes

@@ -97,10 +97,10 @@ struct ChainOutput;
 // Decides each alarm's condition, cycle by cycle, from what the chain saw.
 class AlarmMonitor {
  public:
-  static constexpr uint32_t kFrontEndLostAfterMs = 1000;
-  static constexpr uint32_t kPendulumStuckAfterMs = 10000;  // bit-identical 16-sample sums
-  static constexpr uint32_t kPendulumSilentAfterMs = 100;
-  static constexpr uint32_t kDisturbedAfterMs = 1000;
+  static constexpr uint16_t kFrontEndLostAfterMs = 1000;
+  static constexpr uint16_t kPendulumStuckAfterMs = 10000;  // bit-identical 16-sample sums
+  static constexpr uint16_t kPendulumSilentAfterMs = 100;
+  static constexpr uint16_t kDisturbedAfterMs = 1000;
   static constexpr int32_t kDisturbancePermille = 150;  // +/-15 % of the calibrated field
   static constexpr uint16_t kRailLowSum = 3 * 16;        // within 3 counts of 0 ...
   static constexpr uint16_t kRailHighSum = 1020 * 16;    // ... or of 1023
@@ -117,10 +117,17 @@ class AlarmMonitor {
               bool settings_unsaved = false, bool accuracy_caution = false);
 
  private:
-  uint32_t front_ok_ms_ = 0;
-  uint32_t pendulum_fresh_ms_ = 0;
-  uint32_t pendulum_changed_ms_ = 0;
-  uint32_t field_ok_ms_ = 0;
+  // Whether the condition has lasted `after_ms` since `since` (the low 16
+  // bits of the ms clock), its age read modulo 65.536 s. Once it has, the
+  // stamp is held `after_ms` behind the clock, so that a condition that
+  // lasts for hours never wraps back to young; update runs every cycle.
+  static bool lasted(uint16_t& since, uint16_t now, uint16_t after_ms);
+  static_assert(kPendulumStuckAfterMs < 60000u, "the longest wait stays short of the wrap");
+
+  uint16_t front_ok_ms_ = 0;  // the low 16 bits of the ms clock, as each below
+  uint16_t pendulum_fresh_ms_ = 0;
+  uint16_t pendulum_changed_ms_ = 0;
+  uint16_t field_ok_ms_ = 0;
   uint16_t last_x_ = 0, last_y_ = 0;
   bool have_reading_ = false;
   bool started_ = false;

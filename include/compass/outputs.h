@@ -68,7 +68,7 @@ class Outputs {
   // Q16, the rate kept in 2^-12 centidegrees a cycle.
   int32_t rot_state_ = 0;
   int32_t rot_alpha_q16_ = 0;
-  int32_t previous_cdeg_ = 0;
+  uint16_t previous_cdeg_ = 0;  // [0, 36000): read only after a valid cycle
   int16_t rot_tenths_ = 0;  // held within +/-3276.7 deg/min
 };
 

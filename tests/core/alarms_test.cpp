@@ -55,6 +55,32 @@ TEST_F(AlarmsTest, FrontEndLostAfterASecondAndClearedOnItsReturn) {
   EXPECT_FALSE(alarms.active(Alarm::kFrontEndLost));
 }
 
+// The monitor keeps its times as the low 16 bits of the ms clock: a
+// condition that lasts past 65.536 s, the clock's wrap, must not read young
+// again.
+TEST_F(AlarmsTest, AConditionLastingLongerThanTheClocksWrapStaysRaisedUntilItEnds) {
+  run(0, 1000, Step{});
+  Step silent;
+  silent.front_ok = false;
+  silent.fresh = false;
+  for (uint32_t t = 1000; t < 200000; t += 1000) {
+    run(t, t + 1000, silent);
+    if (t + 1000 >= 2100) {
+      ASSERT_TRUE(alarms.active(Alarm::kFrontEndLost)) << "at " << t + 1000 << " ms";
+      ASSERT_TRUE(alarms.active(Alarm::kPendulumFault)) << "at " << t + 1000 << " ms";
+    }
+  }
+  run(200000, 200040, Step{});  // the pot moves again
+  EXPECT_FALSE(alarms.active(Alarm::kFrontEndLost));
+  EXPECT_FALSE(alarms.active(Alarm::kPendulumFault));
+  stuck = true;
+  run(200020, 400000, Step{});
+  EXPECT_TRUE(alarms.active(Alarm::kPendulumFault));  // stuck for 200 s, three wraps
+  stuck = false;
+  run(400000, 400040, Step{});
+  EXPECT_FALSE(alarms.active(Alarm::kPendulumFault));
+}
+
 TEST_F(AlarmsTest, AnnouncedAtOnceOnChangeThenEveryThirtySecondsAndOnceCleared) {
   Alarm a;
   alarms.set(Alarm::kMagneticDisturbance, true, 0);

@@ -307,14 +307,14 @@ void find_main_loop(const dspic::ElfImage& image, const std::string& name, uint3
 }
 
 // Uart1's State (uart1.h, private) as laid out on the part: the two rings,
-// the counters, kStamps (4) stamps of two halves and an index, then the
+// the counters, kStamps (4) stamps of a 16-bit time and an index, then the
 // ring indices. The layout is the same on the host and the part (bytes
 // and 16-bit words, each at its own size's alignment); the runs' ends and
 // counters read it, and the byte-for-byte tests fail if it drifts.
 constexpr uint16_t kUartStamps = 4;
 constexpr uint16_t kUartCountersOffset = 2 * dspic::Uart1<host::ModelBus, dspic::Tick<host::ModelBus>>::kRingBytes;
 constexpr uint16_t kUartTxHeadOffset =
-    kUartCountersOffset + sizeof(dspic::UartCounters) + kUartStamps * (2 + 2 + 1);
+    kUartCountersOffset + sizeof(dspic::UartCounters) + kUartStamps * (2 + 1);
 
 ImageMap map_image(const dspic::ElfImage& image) {
   ImageMap m;

@@ -63,6 +63,8 @@ compass::port::I2cError i2c_read(uint8_t address7, uint8_t first, uint8_t* out, 
 bool pendulum_take(compass::port::PendulumReading& out);
 bool serial_write(const char* data, uint8_t length);
 uint8_t serial_read(uint8_t* buffer, uint8_t capacity);
+// A whole received line (Uart1::read_line), and when its '$' arrived.
+uint8_t serial_read_line(char* buffer, uint8_t capacity, uint32_t& start_ms);
 void serial_rx_isr();
 uint16_t eeprom_read(uint16_t word);
 bool eeprom_write(uint16_t word, uint16_t value);

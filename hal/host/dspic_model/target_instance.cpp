@@ -104,6 +104,9 @@ bool serial_write(const char* data, uint8_t length) {
 uint8_t serial_read(uint8_t* buffer, uint8_t capacity) {
   return ModelBoard::Serial::read(buffer, capacity);
 }
+uint8_t serial_read_line(char* buffer, uint8_t capacity, uint32_t& start_ms) {
+  return ModelBoard::Serial::read_line(buffer, capacity, start_ms);
+}
 void serial_rx_isr() { ModelBoard::Serial::rx_isr(); }
 uint16_t eeprom_read(uint16_t word) { return ModelBoard::Storage::read(word); }
 bool eeprom_write(uint16_t word, uint16_t value) {

@@ -83,6 +83,28 @@ TEST_F(Uart1Test, ReceivesCharactersIntoItsRing) {
   EXPECT_EQ(std::string(reinterpret_cast<char*>(buf), n), cmd);
 }
 
+// A line is dated by its '$' (a GNSS fix's time), kept as the low 16 bits
+// of the ms clock: across the clock's 65.536 s wrap the date stays exact.
+TEST_F(Uart1Test, ALineIsDatedByItsDollarAcrossTheClocksSixteenBitWrap) {
+  const std::string cmd = "$PKMZQ*00\r\n";
+  for (uint32_t dollar_ms : {1000u, 65530u, 131070u}) {
+    while (host::target::now_ms() < dollar_ms) run_for(us(100));
+    const uint32_t at = host::target::now_ms();
+    for (size_t i = 0; i < cmd.size(); ++i) {
+      mcu().uart_inject(mcu().now() + us(2084) * (i + 1), static_cast<uint8_t>(cmd[i]));
+    }
+    run_for(us(2084) * (cmd.size() + 2));
+    char line[82];
+    uint32_t start_ms = 0;
+    const uint8_t n = host::target::serial_read_line(line, sizeof line, start_ms);
+    ASSERT_EQ(n, cmd.size() - 2) << dollar_ms;
+    // The '$' lands 2.08 ms after `at`: within that millisecond or the next few.
+    EXPECT_GE(start_ms, at) << dollar_ms;
+    EXPECT_LE(start_ms, at + 3) << dollar_ms;
+    EXPECT_GT(host::target::now_ms(), start_ms + 20) << "read after the line's 11 characters";
+  }
+}
+
 TEST_F(Uart1Test, FramingErrorsAreCountedAndTheirCharactersDropped) {
   mcu().uart_inject(mcu().now() + us(2084), 'A');
   mcu().uart_inject(mcu().now() + us(2 * 2084), 'B', true);
