@@ -421,13 +421,17 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     settings_.align_tenths = static_cast<int16_t>(
         clamp32(div_round(d.fit_cdeg[0], 10), -kMaxAlignTenths, kMaxAlignTenths));
     for (uint8_t i = 0; i < kDeviationPoints; ++i) {
-      // B sin h + C cos h + D sin 2h + E cos 2h, a term a pass (once a
-      // finish: size, not speed). Four coefficients of at most 9000 cdeg:
-      // the sum is under 2^46.
+      // B sin h + C cos h + D sin 2h + E cos 2h, in that order. Each angle's
+      // sine and cosine once: 72 CORDICs, not 144, so that the finish's
+      // last pass (this and the fit's step) ends before the next cycle on
+      // the part (410,711 cycles, 25.7 ms, before: the cycle after it ran
+      // 9.4 ms late). Four coefficients of at most 9000 cdeg: the sum is
+      // under 2^46.
       int64_t cdeg = 0;
-      for (uint8_t j = 0; j < 4; ++j) {
-        const SinCos h = sin_cos_q30(int32_t{i} * (j < 2 ? 10000 : 20000));
-        cdeg += mul_wide(d.fit_cdeg[1 + j], (j & 1) ? h.cos_q30 : h.sin_q30);
+      const int16_t* c = &d.fit_cdeg[1];
+      for (int32_t angle = int32_t{i} * 10000; c != &d.fit_cdeg[5]; angle += angle, c += 2) {
+        const SinCos h = sin_cos_q30(angle);
+        cdeg += mul_wide(c[0], h.sin_q30) + mul_wide(c[1], h.cos_q30);
       }
       settings_.deviation_tenths[i] = static_cast<int16_t>(clamp32(
           quotient(static_cast<int32_t>(round_shift64(cdeg, 30)), 10), -kMaxDeviationTenths, kMaxDeviationTenths));
