@@ -16,13 +16,21 @@ and holds their UART output together:
            order, and as many of each sentence.
 
 compass-replay's model charges a register access 8 cycles and an
-instruction nothing: its start-up and its computing take no time. The part
-boots in about 7 ms (the settings' CRCs and the chain's configuration) and
-its update takes a few ms, so that after a REBOOT its first cycle samples
-the world a few ms later than the host model's, the end of a SAVE (a word
-per pass, a pass between cycles) can fall on the other side of a sentence,
-and an alarm raised at the first cycle is dated later. Those cases run
-"timing"; docs/dspic_model.md gives the evidence for each.
+instruction nothing: its cycle computes in no time and queues its
+sentences at its slot; the part's computes for about 3.4 ms (54,000
+cycles) before it queues them. One case runs "timing" for that, and
+docs/dspic_model.md gives the evidence:
+seaway_swing_save_reboot. A SAVE writes a word (two 2 ms EEPROM
+operations) a pass, back to back between cycles: compass-replay fits 4
+or 5 in each 20 ms (80 words in 19 intervals), the part, its cycle
+taking 3.4 ms of each, mostly 4 (20 intervals), so SAVE's answer comes
+after the next HDG. REBOOT resets once the line is idle: the part's
+sentences go out about 3 ms later (a continuous stream from the cycle
+that queued its first), so the part resets about 2.5 ms later in the
+world (28,188.6 ms against 28,186.x), and the clock's new grid, hence
+every pendulum sum after it, is that much later. Neither can agree
+without changing compass-replay's own output (the count of words a
+20 ms interval holds, the instant of the reset).
 
 --faults: the handlers' real faults on the Free image (dspic-run --fault):
 a misaligned access, the stack past SPLIM, a division by zero, Timer1
@@ -56,12 +64,13 @@ CASES = {
                                    "exact", False),
     "gnss_swing": ("commissioning_kit", CAL + " --rx commissioning_kit_swing.rx.csv", ("free",), "exact", False),
     "commissioning_blank": ("commissioning_blank", "--rx commissioning_blank.rx.csv", ("free",), "exact", False),
-    # A blank unit's GNSS swing: its NOT CALIBRATED alarm is raised at the
-    # first cycle, which the part runs after its boot, so ALR's UTC field
-    # reads 0.01 s later; the finish's longest step (EEPROM words and the
-    # fit) delays the next cycles differently.
-    "gnss_swing_blank": ("commissioning_kit", "--rx commissioning_kit_swing.rx.csv", ("free",), "timing", False),
-    # The seaway's swing, CAL,START and FINISH, SAVE, REBOOT.
+    # A blank unit's GNSS swing, through the finish's deviation table
+    # (the pass that made the next cycle 9.4 ms late and NOT CALIBRATED's
+    # clearing 0.01 s later, before apply_deviation's CORDICs were halved).
+    "gnss_swing_blank": ("commissioning_kit", "--rx commissioning_kit_swing.rx.csv", ("free",), "exact", False),
+    # The seaway's swing, CAL,START and FINISH, SAVE, REBOOT: "timing", as
+    # the docstring says (SAVE's answer a sentence later, the grid after
+    # REBOOT 2.5 ms later).
     "seaway_swing_save_reboot": ("vector_seaway_short", "--mode vector --dip 53 --rx vector_seaway_swing.rx.csv",
                                  ("free",), "timing", False),
 }
