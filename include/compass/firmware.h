@@ -122,12 +122,15 @@ class Firmware : private FirmwareSettings, private FirmwareState {
 
   void poll() {
     const uint32_t now = Board::Clock::now_ms();
+    uint32_t at = now;
     if (!started_) {
       // The schedule on the clock's grid, whatever the start-up took (on
       // the part several ms): the pendulum's readings, which start with
-      // the clock, then stay 5 ms from the cycles (adc_sampler.h).
+      // the clock, then stay 5 ms from the cycles (adc_sampler.h). The
+      // first cycle is dated by its slot, not by the start-up's length
+      // (on the part 3 to 5 ms: an alarm it raises was dated by it).
       started_ = true;
-      next_cycle_ms_ = now - now % settings_.control_period_ms;
+      at = next_cycle_ms_ = now - now % settings_.control_period_ms;
     }
     if (!port::time_reached(now, next_cycle_ms_)) {
       background(now);
@@ -137,7 +140,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     // After a stall longer than a period, resume the schedule from now
     // rather than running the missed cycles back to back.
     if (port::time_reached(now, next_cycle_ms_)) next_cycle_ms_ = now + settings_.control_period_ms;
-    run_cycle(now);
+    run_cycle(at);
   }
 
   const ChainOutput& output() const { return chain_.output(); }
