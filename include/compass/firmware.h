@@ -121,16 +121,17 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   }
 
   void poll() {
-    const uint32_t now = Board::Clock::now_ms();
-    uint32_t at = now;
+    uint32_t now = Board::Clock::now_ms();
     if (!started_) {
       // The schedule on the clock's grid, whatever the start-up took (on
       // the part several ms): the pendulum's readings, which start with
       // the clock, then stay 5 ms from the cycles (adc_sampler.h). The
       // first cycle is dated by its slot, not by the start-up's length
-      // (on the part 3 to 5 ms: an alarm it raises was dated by it).
+      // (on the part 3 to 5 ms: an alarm it raises was dated by it). Its
+      // slot is due, and the next is ahead of it: no stall.
       started_ = true;
-      at = next_cycle_ms_ = now - now % settings_.control_period_ms;
+      now -= now % settings_.control_period_ms;
+      next_cycle_ms_ = now;
     }
     if (!port::time_reached(now, next_cycle_ms_)) {
       background(now);
@@ -140,7 +141,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     // After a stall longer than a period, resume the schedule from now
     // rather than running the missed cycles back to back.
     if (port::time_reached(now, next_cycle_ms_)) next_cycle_ms_ = now + settings_.control_period_ms;
-    run_cycle(at);
+    run_cycle(now);
   }
 
   const ChainOutput& output() const { return chain_.output(); }
