@@ -14,5 +14,8 @@ cmake --preset bench >/dev/null && cmake --build --preset bench >/dev/null
 /usr/bin/python3 tools/eval/evaluate.py
 /usr/bin/python3 tools/eval/sea_grid.py
 /usr/bin/python3 tools/eval/accuracy.py run --checks
-/usr/bin/python3 tools/eval/accuracy.py score --firmware build/eval/accuracy --readme --plot
+# score exits 1 when a check sea misses a target: the table says which, and
+# the status table still follows it.
+/usr/bin/python3 tools/eval/accuracy.py score --firmware build/eval/accuracy --readme --plot ||
+  echo "run.sh: the accuracy estimate misses a target on a check sea (README's accuracy table)"
 exec /usr/bin/python3 tools/status.py  # the status table quotes the tables above
