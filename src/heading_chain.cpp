@@ -101,11 +101,9 @@ void HeadingChain::heading_from(const sea::SeaCompensation::Output& sea) {
   if (settings_->sensor.field == 0) {
     // Never calibrated: take the measured magnitude as the horizontal
     // field, which is right only when level. The calibration alarm says so.
-    const int32_t h = static_cast<int32_t>(
-        isqrt64(static_cast<uint64_t>(mul_wide(sea.field.x, sea.field.x) + mul_wide(sea.field.y, sea.field.y))));
-    vertical = vertical_field(h, settings_->dip_cdeg);
+    vertical = vertical_field(field_magnitude(sea.field.x, sea.field.y), settings_->dip_cdeg);
   }
-  int32_t horizontal = 0;
+  int32_t horizontal;  // written by the heading
   const int32_t mdeg =
       compensated_heading_mdeg(sea.field, out_.pitch_cdeg, out_.roll_cdeg, vertical, &horizontal);
   // In 64 bits, held to 1000 times the calibrated field: a sensor word of

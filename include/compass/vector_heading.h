@@ -18,6 +18,7 @@
 
 #include <stdint.h>
 
+#include "compass/fixed_point.h"
 #include "compass/sensor_calibration.h"
 
 namespace compass {
@@ -33,10 +34,14 @@ constexpr int32_t kMaxTiltCdeg = 4500;
 // Z = H tan(dip), in calibrated counts, for a horizontal field H.
 int32_t vertical_field(int32_t horizontal_field, int32_t dip_cdeg);
 
+// |(x, y)| rounded down: the root of x^2 + y^2 in 64 bits. Out of line:
+// the chain and the heading each take one.
+COMPASS_NOINLINE int32_t field_magnitude(int32_t x, int32_t y);
+
 // The tilt-compensated heading, in millidegrees [0, 360000). When
 // `horizontal` is given, it receives the level-frame horizontal field's
 // strength, for the magnetic disturbance alarm.
-int32_t compensated_heading_mdeg(Vec2 b, int32_t pitch_cdeg, int32_t roll_cdeg,
+int32_t compensated_heading_mdeg(const Vec2& b, int32_t pitch_cdeg, int32_t roll_cdeg,
                                  int32_t vertical, int32_t* horizontal = nullptr);
 
 }  // namespace compass
