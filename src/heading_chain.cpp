@@ -70,8 +70,10 @@ void HeadingChain::step_compensated(const ChainInput& in, bool have_bearing) {
   // after are out of line, so that their frames are not on the stack under
   // the compensation's (the firmware's deepest path).
   sea::SeaCompensation::Output sea;
-  sea_.step(aligned_field(in), sea::Tilt{{sea::rad_from_cdeg(out_.pitch_cdeg), sea::rad_from_cdeg(out_.roll_cdeg)}},
-            speed_q24(in.speed_cm_s), sea);
+  aligned_field(in, sea.field);
+  sea.tilt.axis[sea::kPitch] = sea::rad_from_cdeg(out_.pitch_cdeg);
+  sea.tilt.axis[sea::kRoll] = sea::rad_from_cdeg(out_.roll_cdeg);
+  sea_.step(speed_q24(in.speed_cm_s), sea);
   out_.pitch_cdeg = sea::cdeg_from_rad(sea.tilt.axis[sea::kPitch]);
   out_.roll_cdeg = sea::cdeg_from_rad(sea.tilt.axis[sea::kRoll]);
   // The compensation can carry a reading near the limit past it: the same
@@ -86,14 +88,14 @@ bool HeadingChain::tilt_in_range() const {
          out_.roll_cdeg >= -kMaxTiltCdeg;
 }
 
-Vec2 HeadingChain::aligned_field(const ChainInput& in) const {
+void HeadingChain::aligned_field(const ChainInput& in, Vec2& out) const {
   // ALIGN turns the calibrated sensor vector, before the tilt is applied:
   // the rotation a level swing leaves (soft iron, skew, mounting) lies
   // between the sensor's axes and the ship's, in which the pendulum reads.
   // psi = atan2(-y, x), so psi + A is (x cos A + y sin A, y cos A - x sin A).
   const Vec2 c = apply_calibration(settings_->sensor, in.sensor1, in.sensor2);
-  return Vec2{static_cast<int32_t>(round_shift64(mul_wide(c.x, align_cos_q30_) + mul_wide(c.y, align_sin_q30_), 30)),
-              static_cast<int32_t>(round_shift64(mul_wide(c.y, align_cos_q30_) - mul_wide(c.x, align_sin_q30_), 30))};
+  out.x = static_cast<int32_t>(round_shift64(mul_wide(c.x, align_cos_q30_) + mul_wide(c.y, align_sin_q30_), 30));
+  out.y = static_cast<int32_t>(round_shift64(mul_wide(c.y, align_cos_q30_) - mul_wide(c.x, align_sin_q30_), 30));
 }
 
 void HeadingChain::heading_from(const sea::SeaCompensation::Output& sea) {

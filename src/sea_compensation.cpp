@@ -86,6 +86,14 @@ COMPASS_NOINLINE void average_square(int32_t y[2], int32_t v, int32_t limit) {
   average(y, mul_shift<18>(v, v), kMeanShift);
 }
 
+// The mean of a sample and the one before it, in place of the sample,
+// which becomes the one before. Out of line: both components call it.
+COMPASS_NOINLINE void half_back(int32_t& now, int32_t& before) {
+  const int32_t x = now;
+  now = round_shift(x + before, 1);
+  before = x;
+}
+
 }  // namespace
 
 int32_t rad_from_cdeg(int32_t cdeg) { return mul_shift<16>(cdeg, kRadFromCdegQ40); }
@@ -283,7 +291,7 @@ void PendulumModel::design(uint16_t fn_chz, uint16_t zeta_pct, uint16_t period_m
   r = Response{round_shift(kOne28 + a1 + a2, 2), a1, a2};
 }
 
-void PendulumModel::reset(Vec2 x) {
+void PendulumModel::reset(const Vec2& x) {
   seed(x_, x.x);
   seed(y_, x.y);
 }
@@ -293,9 +301,10 @@ void PendulumModel::seed(Channel& c, int32_t x) {
   c = Channel{x, x, x * 256, x * 256};
 }
 
-Vec2 PendulumModel::step(Vec2 x, const Response& r) {
-  if (r.b0 == 0) return x;
-  return Vec2{step(x_, x.x, r), step(y_, x.y, r)};
+void PendulumModel::filter(Vec2& x, const Response& r) {
+  if (r.b0 == 0) return;
+  x.x = step(x_, x.x, r);
+  x.y = step(y_, x.y, r);
 }
 
 int32_t PendulumModel::step(Channel& c, int32_t x, const Response& r) {
@@ -541,27 +550,32 @@ void SeaCompensation::accuracy_second(int32_t speed, int32_t heading_cdeg, uint8
   }
 }
 
-void SeaCompensation::step(Vec2 field, Tilt pendulum, int32_t speed, Output& out) {
+void SeaCompensation::step(int32_t speed, Output& io) {
   speed = clamp32(speed, 0, kMaxSpeed);
-  int32_t* const p = pendulum.axis;
+  int32_t* const p = io.tilt.axis;  // the reading, then the tilt found
   for (uint8_t i = 0; i < 2; ++i) p[i] = clamp_q(p[i], kMaxTilt);
+  Vec2& field = io.field;
   if (!seeded_) {
     seeded_ = true;
     previous_field_ = field;
     model_.reset(field);
     for (uint8_t i = 0; i < 2; ++i) axis_[i].reset(p[i], made_.shape, static_cast<uint8_t>(i * (NarrowBand::kW0Every / 2)));
   }
-  // Half a sample back: the pot's reading is 10 ms old.
-  const Vec2 aged{round_shift(field.x + previous_field_.x, 1), round_shift(field.y + previous_field_.y, 1)};
-  previous_field_ = field;
-  out.field = model_.step(aged, made_.model);
+  // Half a sample back: the pot's reading is 10 ms old; then through the
+  // model.
+  half_back(field.x, previous_field_.x);
+  half_back(field.y, previous_field_.y);
+  model_.filter(field, made_.model);
   // tilt = p - Delta(tilt), solved by one Newton step a cycle from the
   // guess, the reading less the last cycle's correction (NarrowBand::finish).
   Motion m;
   for (uint8_t i = 0; i < 2; ++i) axis_[i].predict(p[i], m.w + i);
   // The turn's terms once its rate is known; with no speed, v psi' is 0.
-  m.w[kDPsi] = turn_.seeded() ? clamp_q(turn_rate_, kMaxRate) : 0;
-  m.w[kSpeed] = turn_.seeded() ? speed : 0;
+  m.w[kDPsi] = m.w[kSpeed] = 0;
+  if (turn_.seeded()) {
+    m.w[kDPsi] = clamp_q(turn_rate_, kMaxRate);
+    m.w[kSpeed] = speed;
+  }
   Trig t;
   trig_of(m.w[kTheta], m.w[kPhi], t);
   // The arm's acceleration, then its tilt: one after the other, so that
@@ -571,8 +585,8 @@ void SeaCompensation::step(Vec2 field, Tilt pendulum, int32_t speed, Output& out
   arm_acceleration(m, t, made_.arm, a);
   Correction c;
   tilt_of_acceleration(m, t, a, c);
-  out.roll_no_turn = axis_[kRoll].newton(p[kRoll], c.w[kRollNoTurn]);
-  for (uint8_t i = 0; i < 2; ++i) out.tilt.axis[i] = axis_[i].finish(p[i], c.w[i], made_.shape);
+  io.roll_no_turn = axis_[kRoll].newton(p[kRoll], c.w[kRollNoTurn]);
+  for (uint8_t i = 0; i < 2; ++i) p[i] = axis_[i].finish(p[i], c.w[i], made_.shape);
 }
 
 void SeaCompensation::update_turn(int32_t heading_cdeg, const Output& out) {

@@ -78,9 +78,9 @@ class HeadingChain {
   COMPASS_NOINLINE void step_compensated(const ChainInput& in, bool have_bearing);
   COMPASS_NOINLINE static int32_t speed_q24(uint16_t speed_cm_s);
   COMPASS_NOINLINE bool tilt_in_range() const;  // out of line: inline twice, 20 words more
-  // The calibrated field turned by ALIGN; the heading from the compensated
-  // field and tilt. Out of line: see step_vector.
-  COMPASS_NOINLINE Vec2 aligned_field(const ChainInput& in) const;
+  // The calibrated field turned by ALIGN, into the caller's; the heading
+  // from the compensated field and tilt. Out of line: see step_vector.
+  COMPASS_NOINLINE void aligned_field(const ChainInput& in, Vec2& out) const;
   COMPASS_NOINLINE void heading_from(const sea::SeaCompensation::Output& sea);
 
   const Settings* settings_ = nullptr;

@@ -146,8 +146,13 @@ class PendulumModel {
     design(fn_chz, zeta_pct, period_ms, r);
     return r;
   }
-  void reset(Vec2 x);
-  Vec2 step(Vec2 x, const Response& r);
+  COMPASS_NOINLINE void reset(const Vec2& x);
+  // x through the model, in place; by value for the tests.
+  COMPASS_NOINLINE void filter(Vec2& x, const Response& r);
+  Vec2 step(Vec2 x, const Response& r) {
+    filter(x, r);
+    return x;
+  }
 
  private:
   struct Channel {
@@ -232,11 +237,18 @@ class SeaCompensation {
     Tilt tilt;        // the tilt in the matched frame
     int32_t roll_no_turn;  // its roll, the turn's terms left out (they leave the pitch as it is)
   };
-  // One cycle: the calibrated field now, the pendulum's reading (Q24),
-  // the speed (m/s Q24, 0: none known) and the rate from the last cycle.
-  // Written into the caller's `out`, not returned: no second copy of it on
-  // the stack of the firmware's deepest path.
-  void step(Vec2 field, Tilt pendulum, int32_t speed, Output& out);
+  // One cycle, in the caller's struct: io.field the calibrated field now
+  // and io.tilt the pendulum's reading (Q24) in, the Output out; the speed
+  // (m/s Q24, 0: none known). In place, not passed or returned by value: no
+  // copies of them on the stack of the firmware's deepest path, nor the
+  // code that makes them.
+  void step(int32_t speed, Output& io);
+  // The same from separate inputs (the tests').
+  void step(Vec2 field, Tilt pendulum, int32_t speed, Output& out) {
+    out.field = field;
+    out.tilt = pendulum;
+    step(speed, out);
+  }
   // After the heading was computed: the heading without the turn's terms
   // feeds the turn's rate tracker. heading in cdeg.
   void update_turn(int32_t heading_cdeg, const Output& out);
