@@ -197,6 +197,14 @@ void body_rates(const Motion& m, const Trig& t, int32_t w[9]) {
 // gives the products in Q22: each under 103 m/s^2 and their sum of four
 // under 400, inside Q22's 512 without a check. The sum is held to 2 g,
 // then taken to Q24.
+
+// Component i of u x v: one out-of-line pair of products for both cross
+// products (inline, their six pairs cost 29 words more).
+COMPASS_NOINLINE int32_t cross(const int32_t* u, const int32_t* v, uint8_t i) {
+  static constexpr uint8_t kJ[3] = {1, 2, 0}, kK[3] = {2, 0, 1};
+  const uint8_t j = kJ[i], k = kK[i];
+  return mul(u[j], v[k]) - mul(u[k], v[j]);
+}
 }  // namespace
 
 COMPASS_NOINLINE void arm_acceleration(const Motion& m, const Trig& t, const Arm& arm, Vec3& a) {
@@ -205,13 +213,10 @@ COMPASS_NOINLINE void arm_acceleration(const Motion& m, const Trig& t, const Arm
   const int32_t* dw = w + 3;
   const int32_t* r = arm.xyz;
   int32_t* wr = w + 6;  // w x r, where the shared products were
-  static constexpr uint8_t kJ[3] = {1, 2, 0}, kK[3] = {2, 0, 1};
-  for (uint8_t i = 0; i < 3; ++i) wr[i] = mul(w[kJ[i]], r[kK[i]]) - mul(w[kK[i]], r[kJ[i]]);
-  for (uint8_t i = 0; i < 3; ++i) {
-    const uint8_t j = kJ[i], k = kK[i];
-    a.xyz[i] = 4 * clamp_q(mul(dw[j], r[k]) - mul(dw[k], r[j]) + mul(w[j], wr[k]) - mul(w[k], wr[j]),
-                           kMaxArmAcceleration / 4);
-  }
+  for (uint8_t i = 0; i < 3; ++i) wr[i] = cross(w, r, i);
+  // (dw x r) + (w x wr) summed as the two differences: each under 206, no
+  // partial sum out of range, the same sum as term by term.
+  for (uint8_t i = 0; i < 3; ++i) a.xyz[i] = 4 * clamp_q(cross(dw, r, i) + cross(w, wr, i), kMaxArmAcceleration / 4);
 }
 
 Correction acceleration_tilt(const Motion& m, const Trig& t, const Arm& r) {
