@@ -112,14 +112,12 @@ SmallSinCos small_sin_cos(int32_t x) {
 int32_t heading_cos(int32_t cdeg) {
   // The nearest multiple of 90 degrees, then the series on what is left
   // (at most 45 degrees): cos(r + q 90) is cos r, -sin r, -cos r, sin r.
-  // The quadrant by subtraction, not a library division (600 AVR cycles).
-  int32_t c = wrap_cdeg(cdeg);
-  uint8_t quadrant = 0;  // 0..4: c + 4500 over 9000
-  while (c >= 4500) {
-    c -= 9000;
-    ++quadrant;
-  }
-  const SmallSinCos r = small_sin_cos(rad_from_cdeg(c));
+  // The quadrant by a 16-bit division (the part's one instruction; LLVM
+  // made the subtractions that were here a 32-bit library division):
+  // c + 4500 is under 40500.
+  const uint16_t c = static_cast<uint16_t>(wrap_cdeg(cdeg) + 4500);
+  const uint8_t quadrant = static_cast<uint8_t>(c / 9000u);  // 0..4
+  const SmallSinCos r = small_sin_cos(rad_from_cdeg(int32_t{static_cast<uint16_t>(c % 9000u)} - 4500));
   const int32_t v = (quadrant & 1) ? r.sin : r.cos;
   return ((quadrant + 1) & 2) ? -v : v;
 }
