@@ -73,11 +73,14 @@ constexpr int32_t kCos1 = -8388608, kCos2 = 699051, kCos3 = -23302, kCos4 = 416;
 // = |dm| 2^21 / 5, in 32 bits for |dm| < 512 (ARM is at most 500).
 COMPASS_NOINLINE int32_t arm_q22(int16_t dm) { return quotient(clamp32(dm, -511, 511) * (int32_t{1} << 21), 5); }
 
-// Two first-order stages y += (x - y) / 2^k, one after the other: the
-// narrow band's averages. Out of line: six stages inline cost 60 words.
+// A first-order stage y += (x - y) / 2^k. Out of line: the seven stages share it.
+COMPASS_NOINLINE void follow(int32_t& y, int32_t x, uint8_t k) { y += round_shift(x - y, k); }
+
+// Two stages, one after the other: the narrow band's averages. Out of
+// line: six stages inline cost 60 words.
 COMPASS_NOINLINE void average(int32_t y[2], int32_t x, uint8_t k) {
-  y[0] += round_shift(x - y[0], k);
-  y[1] += round_shift(y[0] - y[1], k);
+  follow(y[0], x, k);
+  follow(y[1], y[0], k);
 }
 
 // The average of v^2, v held to limit first, Q24 to Q30.
@@ -408,7 +411,7 @@ void NarrowBand::update(int32_t x, const Shape& shape) {
   // |u| held to 2.5 rad/s^2 (past any sea), so that u^2 stays in Q28; one
   // stage of 1024 cycles, the 20 s of <y^2>'s first stage.
   const int32_t miss = clamp_q(acc_sum / 2 + mul(w0_sq_, y_), 41943040);
-  miss_sq_ += round_shift(mul_shift<20>(miss, miss) - miss_sq_, kMeanShift);
+  follow(miss_sq_, mul_shift<20>(miss, miss), kMeanShift);
   // <y'^2> / <y^2>, each two stages, in Q30 (|y| < 0.8, |y'| < 1.4).
   average_square(dev_sq_, y_, 13421773);
   average_square(der_sq_, v_, 23488102);
@@ -505,7 +508,7 @@ int32_t SeaCompensation::accuracy_square4(int32_t speed, int32_t heading_cdeg) c
   // The turn with the arm's correction, on roll: c_cross |v psi' / g| k
   // sqrt<y^2> (sqrt(heave) is k sqrt<y^2>), c_cross / g one constant.
   const int32_t turn = mul(clamp32(speed, 0, kMaxSpeed), clamp_q(turn_rate_, kMaxRate));
-  const int32_t root = static_cast<int32_t>(isqrt64(static_cast<uint64_t>(heave_roll) << 24));
+  const int32_t root = static_cast<int32_t>(isqrt64(static_cast<uint64_t>(mul_wide(heave_roll, kOne))));
   d[kRoll] += mul(kAccuracyCrossOverG, mul(turn < 0 ? -turn : turn, root));
   // Roll counts heading north or south, pitch east or west (docs/accuracy.md
   // §1): cos^2 D_roll + sin^2 D_pitch = cos^2 (D_roll - D_pitch) + D_pitch.
