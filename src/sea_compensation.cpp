@@ -1,9 +1,9 @@
 #include "compass/sea_compensation.h"
 
 #include "compass/angle.h"
-#include "compass/clear_state.h"
 #include "compass/fixed_point.h"
 #include "compass/trig.h"
+#include "compass/vector_heading.h"
 
 namespace compass {
 namespace sea {
@@ -95,6 +95,16 @@ COMPASS_NOINLINE void half_back(int32_t& now, int32_t& before) {
   const int32_t x = now;
   now = round_shift(x + before, 1);
   before = x;
+}
+
+// Whether n bytes at a and b are the same, read to the first that differs
+// (clear_state.h's same_bytes, which folds all of them, is the longer code).
+bool same_block(const void* a, const void* b, uint8_t n) {
+  const unsigned char* x = static_cast<const unsigned char*>(a);
+  const unsigned char* y = static_cast<const unsigned char*>(b);
+  uint8_t i = 0;
+  while (i < n && x[i] == y[i]) ++i;
+  return i == n;
 }
 
 }  // namespace
@@ -454,8 +464,9 @@ void SeaCompensation::configure(const Settings& s) {
   const int32_t w0_max_sq = h > kOne / 40 ? mul_div(kLoopGainG, kOne / 4, h) : kW0SqMax;
   // The slope of the correction in the tilt is w0^2 h / g, h = -z (Q22 to Q24: x 4).
   NarrowBand::shape(w0_max_sq, mul_div(-arm.xyz[2], 4 * kOne, kG), s.control_period_ms, made_.shape);
-  const SinCos dip = sin_cos_q30(int32_t{s.dip_cdeg} * 10);
-  tan_dip_ = mul_div(dip.sin_q30, kOne, dip.cos_q30);  // cos(dip) > 0: |dip| <= 80 deg
+  // tan(dip) as the vertical field of a horizontal one of 1 (Q24), the
+  // same product and quotient: sin x 2^24 / cos.
+  tan_dip_ = vertical_field(kOne, s.dip_cdeg);
   // The matched frame's delay: the model's 2 zeta / wn at low frequency,
   // zeta_pct / (pi fn_chz) s, and the pot's 10 ms, in 2^-8 cycle:
   // zeta_pct 256000 / (pi fn_chz T) = zeta_pct 8148733 / (100 fn_chz T),
@@ -466,7 +477,7 @@ void SeaCompensation::configure(const Settings& s) {
                                                           int32_t{100} * s.pend_fn_chz * s.control_period_ms));
   active_ = s.mode == HeadingMode::kVector;
   static_assert(sizeof(Made) == 10 * sizeof(int32_t), "words only: no padding among its bytes");
-  if (active_ != was_active || !same_bytes(before, made_)) reset();
+  if (active_ != was_active || !same_block(&before, &made_, sizeof(Made))) reset();
 }
 
 void SeaCompensation::reset() {

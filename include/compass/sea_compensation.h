@@ -230,7 +230,7 @@ class NarrowBand {
 class SeaCompensation {
  public:
   void configure(const Settings& s);
-  void reset();
+  COMPASS_NOINLINE void reset();  // out of line: the chain calls it too
 
   struct Output {
     Vec2 field;       // the field in the matched frame, for the compensation
