@@ -158,25 +158,20 @@ const ChainOutput& HeadingChain::step(const ChainInput& in) {
   out_.pitch_cdeg = pot_tilt_cdeg(out_.pot_x_q4, settings_->pitch);
   out_.roll_cdeg = pot_tilt_cdeg(out_.pot_y_q4, settings_->roll);
 
-  const int32_t bearing = bearing_filter_.value();
   out_.rate_valid = false;
-  switch (settings_->mode) {
-    case HeadingMode::kVector:
-      step_vector(in, have_bearing);
-      break;
-    case HeadingMode::kPaper:
-      out_.accuracy_tenths = 0;  // vector mode's only
-      out_.heading_valid = have_bearing && out_.tilt_valid;
-      out_.heading_cdeg =
-          wrap_cdeg(paper_corrected_cdeg(bearing, out_.pitch_cdeg) + int32_t{settings_->align_tenths} * 10);
-      break;
-    case HeadingMode::kRaw:
-    default:
-      out_.accuracy_tenths = 0;
-      out_.heading_valid = have_bearing;
-      out_.heading_cdeg = wrap_cdeg(bearing + int32_t{settings_->align_tenths} * 10);
-      break;
+  if (settings_->mode == HeadingMode::kVector) {
+    step_vector(in, have_bearing);
+    return out_;
   }
+  // Paper and raw: the bearing, corrected for pitch in paper mode, turned by ALIGN.
+  out_.accuracy_tenths = 0;  // vector mode's only
+  int32_t heading = bearing_filter_.value();
+  out_.heading_valid = have_bearing;
+  if (settings_->mode == HeadingMode::kPaper) {
+    out_.heading_valid = have_bearing && out_.tilt_valid;
+    heading = paper_corrected_cdeg(heading, out_.pitch_cdeg);
+  }
+  out_.heading_cdeg = wrap_cdeg(heading + int32_t{settings_->align_tenths} * 10);
   return out_;
 }
 
