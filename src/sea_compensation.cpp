@@ -568,7 +568,6 @@ void SeaCompensation::accuracy_second(int32_t speed, int32_t heading_cdeg, uint8
 }
 
 void SeaCompensation::step(int32_t speed, Output& io) {
-  speed = clamp32(speed, 0, kMaxSpeed);
   int32_t* const p = io.tilt.axis;  // the reading, then the tilt found
   for (uint8_t i = 0; i < 2; ++i) p[i] = clamp_q(p[i], kMaxTilt);
   Vec2& field = io.field;
@@ -591,7 +590,7 @@ void SeaCompensation::step(int32_t speed, Output& io) {
   m.w[kDPsi] = m.w[kSpeed] = 0;
   if (turn_.seeded()) {
     m.w[kDPsi] = clamp_q(turn_rate_, kMaxRate);
-    m.w[kSpeed] = speed;
+    m.w[kSpeed] = clamp32(speed, 0, kMaxSpeed);
   }
   Trig t;
   trig_of(m.w[kTheta], m.w[kPhi], t);
