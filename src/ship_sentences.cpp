@@ -11,29 +11,42 @@ namespace {
 using nmea::Field;
 using nmea::parse_fixed;
 
-// The formatters read, in the order of Kind: VHW, RMC and VTG a run of
-// the word table (the speed's sources), then ACK, which follows it.
-enum Kind : uint8_t { kVhw, kRmc, kVtg, kAck, kAcn, kOther };
+// The formatters read, in the order of Kind: VHW, RMC, VTG, HAND and ACK
+// a run of the word table (HAND, four letters, never matches a formatter),
+// then ACN.
+enum Kind : uint8_t { kVhw, kRmc, kVtg, kHand, kAck, kOther, kAcn };
+static_assert(uint8_t(word::Id::kAck) == uint8_t(word::Id::kVhw) + kAck, "VHW, RMC, VTG, HAND, ACK");
 
 Kind kind_of(const Field& address) {
   if (address.n != 5) return kOther;
   const Field formatter{address.p + 2, 3};
-  const uint8_t k = formatter.among(word::kVhw, kAck);
-  return k < kAck ? static_cast<Kind>(k)
-                  : (formatter.is(word::kAck) ? kAck : (formatter.is(word::kAcn) ? kAcn : kOther));
+  const uint8_t k = formatter.among(word::kVhw, kOther);  // kOther: none of the run
+  return k == kOther && formatter.is(word::kAcn) ? kAcn : static_cast<Kind>(k);
 }
 
 // Field k of s, one letter that is `c`.
 bool letter(const nmea::Sentence& s, uint8_t k, char c) { return s.length[k] == 1 && s.line[s.at[k]] == c; }
 
-// FAA mode (NMEA 2.3 on), field k: N not valid, E estimated, S simulator.
-bool mode_refused(const nmea::Sentence& s, uint8_t k) {
-  return letter(s, k, 'N') || letter(s, k, 'E') || letter(s, k, 'S');
+// FAA mode (NMEA 2.3 on), field k if the sentence has it: N not valid, E
+// estimated, S simulator.
+COMPASS_NOINLINE bool mode_refused(const nmea::Sentence& s, uint8_t k) {
+  if (k >= s.count) return false;
+  const char c = s.line[s.at[k]];  // k < s.count: within the line
+  return s.length[k] == 1 && (c == 'N' || c == 'E' || c == 'S');
 }
 
 // Field k with two decimals (more are rounded away) within 0..hi.
 inline __attribute__((always_inline)) bool parse_x100(const nmea::Sentence& s, uint8_t k, int32_t hi, int32_t& out) {
   return parse_fixed(s, k, 2, out, true) && out >= 0 && out <= hi;
+}
+
+// A speed in knots, field k within 0..60 kn, in cm/s: RMC's, VTG's and
+// VHW's.
+COMPASS_NOINLINE bool knots_field(const nmea::Sentence& s, uint8_t k, uint16_t& cm_s) {
+  int32_t kn_x100 = 0;
+  if (!parse_x100(s, k, 6000, kn_x100)) return false;
+  cm_s = ShipSpeed::knots_x100_to_cm_s(kn_x100);
+  return true;
 }
 
 // hhmmss[.ss] to centiseconds of the day.
@@ -57,9 +70,10 @@ bool parse_utc(const Field& f, uint32_t& cs) {
 // firmware's deepest path otherwise.
 bool take_ground(const nmea::Sentence& s, uint8_t course, uint8_t knots, uint32_t at_ms, ShipSpeed::Source source,
                  ShipSpeed& speed, GnssFix& fix) {
-  int32_t cog_x100 = 0, kn_x100 = 0;
-  if (!parse_x100(s, course, 36000, cog_x100) || !parse_x100(s, knots, 6000, kn_x100)) return false;
-  fix = GnssFix{at_ms, cog_x100 == 36000 ? 0 : cog_x100, ShipSpeed::knots_x100_to_cm_s(kn_x100)};
+  int32_t cog_x100 = 0;
+  uint16_t cm_s = 0;
+  if (!parse_x100(s, course, 36000, cog_x100) || !knots_field(s, knots, cm_s)) return false;
+  fix = GnssFix{at_ms, cog_x100 == 36000 ? 0 : cog_x100, cm_s};
   speed.over_ground(fix.speed_cm_s, at_ms, source);
   return true;
 }
@@ -89,7 +103,12 @@ bool acn_time_ok(const char* t, uint8_t n) {
   for (uint8_t i = 0; i < n; ++i) {
     if (i != 6 && (t[i] < '0' || t[i] > '9')) return false;
   }
-  return (t[0] < '2' || (t[0] == '2' && t[1] < '4')) && t[2] < '6' && (t[4] < '6' || (t[4] == '6' && t[5] == '0'));
+  // Each pair, its digits verified, at most its limit's: 23, 59, 60.
+  static const char kLast[] = "235960";
+  for (uint8_t i = 0; i < 6; i = static_cast<uint8_t>(i + 2)) {
+    if (t[i] > kLast[i] || (t[i] == kLast[i] && t[i + 1] > kLast[i + 1])) return false;
+  }
+  return true;
 }
 
 COMPASS_NOINLINE void read_acn(const nmea::Sentence& s, ShipSentenceResult& r) {
@@ -119,27 +138,25 @@ void read_ship_sentence(const nmea::Sentence& s, uint32_t at_ms, Variation& vari
                         ShipSentenceResult& r) {
   r = ShipSentenceResult{};
   const uint8_t n = s.count;
-  if (n == 0) return;
+  // No fields: field(0) is empty past the last field kept (nmea_fields.h), so kOther.
   switch (kind_of(s.field(0))) {
     case kRmc: {
       // 1 UTC, 2 status, 3-6 position, 7 speed kn, 8 course true, 9 date,
       // 10 variation, 11 E/W, 12 mode (2.3), 13 navigational status (4.10).
-      if (n < 12 || !letter(s, 2, 'A') || (n > 12 && mode_refused(s, 12))) break;
+      if (n < 12 || !letter(s, 2, 'A') || mode_refused(s, 12)) break;
       take_rmc_time_and_variation(s, at_ms, variation, utc);
       r.fix = take_ground(s, 8, 7, at_ms, ShipSpeed::Source::kRmc, speed, r.gnss);
       break;
     }
     case kVtg:
       // 1 course true, 2 T, 3 course magnetic, 4 M, 5 speed kn, 6 N, 7 km/h, 8 K, 9 mode.
-      if (n < 9 || (n > 9 && mode_refused(s, 9))) break;
+      if (n < 9 || mode_refused(s, 9)) break;
       r.fix = take_ground(s, 1, 5, at_ms, ShipSpeed::Source::kVtg, speed, r.gnss);
       break;
     case kVhw: {
       // 1 heading true, 2 T, 3 heading magnetic, 4 M, 5 speed through water kn, 6 N, 7 km/h, 8 K.
-      int32_t kn_x100 = 0;
-      if (n >= 7 && parse_x100(s, 5, 6000, kn_x100)) {
-        speed.through_water(ShipSpeed::knots_x100_to_cm_s(kn_x100), at_ms);
-      }
+      uint16_t cm_s = 0;
+      if (n >= 7 && knots_field(s, 5, cm_s)) speed.through_water(cm_s, at_ms);
       break;
     }
     case kAcn:
