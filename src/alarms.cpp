@@ -123,7 +123,8 @@ void AlarmMonitor::update(AlarmSet& alarms, const Settings& s, bool frontend_ok,
     front_ok_ms_ = pendulum_fresh_ms_ = pendulum_changed_ms_ = field_ok_ms_ = now;
   }
   if (frontend_ok) front_ok_ms_ = now;
-  alarms.set(Alarm::kFrontEndLost, lasted(front_ok_ms_, now, kFrontEndLostAfterMs), now_ms);
+  // Each alarm's condition, bit i for Alarm i, then set in Alarm's order.
+  uint8_t on = lasted(front_ok_ms_, now, kFrontEndLostAfterMs) ? 1u : 0u;
 
   if (pendulum_fresh) {
     pendulum_fresh_ms_ = now;
@@ -134,8 +135,7 @@ void AlarmMonitor::update(AlarmSet& alarms, const Settings& s, bool frontend_ok,
   }
   const bool silent = lasted(pendulum_fresh_ms_, now, kPendulumSilentAfterMs);
   const bool stuck = lasted(pendulum_changed_ms_, now, kPendulumStuckAfterMs);
-  alarms.set(Alarm::kPendulumFault, silent || stuck || (have_reading_ && at_rail(last_x_, last_y_)),
-             now_ms);
+  if (silent || stuck || (have_reading_ && at_rail(last_x_, last_y_))) on |= 2u;
 
   const bool vector = s.mode == HeadingMode::kVector;
   const bool calibrated = s.sensor.field != 0;
@@ -143,9 +143,14 @@ void AlarmMonitor::update(AlarmSet& alarms, const Settings& s, bool frontend_ok,
                         (out.field_permille >= 1000 - kDisturbancePermille &&
                          out.field_permille <= 1000 + kDisturbancePermille);
   if (field_ok) field_ok_ms_ = now;
-  alarms.set(Alarm::kMagneticDisturbance, lasted(field_ok_ms_, now, kDisturbedAfterMs), now_ms);
-  alarms.set(Alarm::kCalibration, settings_unsaved || (vector && !calibrated), now_ms);
-  alarms.set(Alarm::kAccuracy, accuracy_caution, now_ms);
+  if (lasted(field_ok_ms_, now, kDisturbedAfterMs)) on |= 4u;
+  if (settings_unsaved || (vector && !calibrated)) on |= 8u;
+  if (accuracy_caution) on |= 16u;
+  static_assert(uint8_t(Alarm::kFrontEndLost) == 0 && uint8_t(Alarm::kPendulumFault) == 1 &&
+                    uint8_t(Alarm::kMagneticDisturbance) == 2 && uint8_t(Alarm::kCalibration) == 3 &&
+                    uint8_t(Alarm::kAccuracy) == 4 && kAlarmCount == 5,
+                "the bits of `on`");
+  for (uint8_t i = 0; i < kAlarmCount; ++i) alarms.set(static_cast<Alarm>(i), (on >> i) & 1u, now_ms);
 }
 
 }  // namespace compass
