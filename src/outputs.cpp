@@ -2,9 +2,16 @@
 
 #include "compass/angle.h"
 #include "compass/fixed_point.h"
+#include "compass/words.h"
 
 namespace compass {
 namespace {
+
+static_assert(word::offset(word::Id::kHdm) == word::offset(word::Id::kHdg) + 4u * 1 &&
+                  word::offset(word::Id::kHdt) == word::offset(word::Id::kHdg) + 4u * 2 &&
+                  word::offset(word::Id::kThs) == word::offset(word::Id::kHdg) + 4u * 3 &&
+                  word::offset(word::Id::kRot) == word::offset(word::Id::kHdg) + 4u * 4,
+              "HDG, HDM, HDT, THS, ROT: three letters each, in Kind's order");
 
 uint16_t period_of(const Settings& s, uint8_t kind) {
   return s.sentence_period_ms[kind < kSlotKinds ? kind : kSlotKinds - 1u];
@@ -141,18 +148,16 @@ bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& a
   }
   if (k != kKinds) {
     pending_ = static_cast<uint8_t>(pending_ & ~(1u << k));
-    switch (k) {
-      case kHdm:
-        return build_hdm(b, magnetic_);
-      case kHdt:
-        return build_hdt(b, true_);
-      case kThs:
-        return build_ths(b, true_, 'A');
-      case kRot:
-        return build_rot(b, rot_valid_, rot_tenths_);
-      default:
-        return build_xdr(b, out.tilt_valid, tenths_within(out.pitch_cdeg, 1800), tenths_within(out.roll_cdeg, 1800));
+    if (k == kXdr) {
+      return build_xdr(b, out.tilt_valid, tenths_within(out.pitch_cdeg, 1800), tenths_within(out.roll_cdeg, 1800));
     }
+    // HDM, HDT, THS, ROT: build_hdm, build_hdt, build_ths (mode A) and
+    // build_rot as sentences.cpp has them, their formatters a run from HDG.
+    const bool rot = k == kRot;
+    const Tenths& t = k == kHdm ? magnetic_ : true_;
+    const bool valid = rot ? rot_valid_ : t.valid;
+    return build_value_letter(b, word::kHdg + 4u * k, valid, rot ? int32_t{rot_tenths_} : int32_t{t.value},
+                              k == kHdm ? 'M' : (k == kHdt ? 'T' : (valid ? 'A' : 'V')));
   }
   return bam && next_bam(b, alarms, s);
 }

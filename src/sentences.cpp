@@ -33,32 +33,29 @@ bool build_hdg(nmea::SentenceBuilder& b, const HdgData& d) {
   return b.finish();
 }
 
-bool build_hdm(nmea::SentenceBuilder& b, const Tenths& magnetic) {
-  b.start(kTalker, word::kHdm);
-  heading_field(b, magnetic);
-  b.char_field('M');
+// HDM, HDT, THS and ROT share one layout: a value (null when not valid)
+// and a letter.
+bool build_value_letter(nmea::SentenceBuilder& b, const char* formatter, bool valid, int32_t tenths, char letter) {
+  b.start(kTalker, formatter);
+  b.fixed_or_null_field(valid, tenths, 1);
+  b.char_field(letter);
   return b.finish();
+}
+
+bool build_hdm(nmea::SentenceBuilder& b, const Tenths& magnetic) {
+  return build_value_letter(b, word::kHdm, magnetic.valid, magnetic.value, 'M');
 }
 
 bool build_hdt(nmea::SentenceBuilder& b, const Tenths& true_heading) {
-  b.start(kTalker, word::kHdt);
-  heading_field(b, true_heading);
-  b.char_field('T');
-  return b.finish();
+  return build_value_letter(b, word::kHdt, true_heading.valid, true_heading.value, 'T');
 }
 
 bool build_ths(nmea::SentenceBuilder& b, const Tenths& true_heading, char mode) {
-  b.start(kTalker, word::kThs);
-  heading_field(b, true_heading);
-  b.char_field(true_heading.valid ? mode : 'V');
-  return b.finish();
+  return build_value_letter(b, word::kThs, true_heading.valid, true_heading.value, true_heading.valid ? mode : 'V');
 }
 
 bool build_rot(nmea::SentenceBuilder& b, bool valid, int32_t tenths_per_minute) {
-  b.start(kTalker, word::kRot);
-  b.fixed_or_null_field(valid, tenths_per_minute, 1);
-  b.char_field(valid ? 'A' : 'V');
-  return b.finish();
+  return build_value_letter(b, word::kRot, valid, tenths_per_minute, valid ? 'A' : 'V');
 }
 
 namespace {

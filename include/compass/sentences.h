@@ -39,6 +39,9 @@ bool build_ths(nmea::SentenceBuilder& b, const Tenths& true_heading, char mode);
 // ROT - rate of turn:  $HCROT,x.x,A*hh, degrees per minute, negative to
 // port; A data valid, V invalid.
 bool build_rot(nmea::SentenceBuilder& b, bool valid, int32_t tenths_per_minute);
+// The four's layout: $HC<formatter>,x.x,<letter>*hh, the value null when
+// not valid (Outputs calls it for each, and the four above are it).
+bool build_value_letter(nmea::SentenceBuilder& b, const char* formatter, bool valid, int32_t tenths, char letter);
 // ALR - set alarm state:  $HCALR,hhmmss.ss,xxx,A,A,c--c*hh: UTC of the
 // last change (null until a GNSS has given UTC), alarm number, condition
 // (A threshold exceeded, V not), acknowledgement (A acknowledged, V not),
