@@ -89,8 +89,6 @@ bool AlarmSet::command(Alarm a, char command, uint32_t now_ms) {
   return true;
 }
 
-uint16_t alarm_number(Alarm a) { return static_cast<uint16_t>(static_cast<uint8_t>(a) + 1u); }
-
 // Short: at 4800 baud an ALR shares a 100 ms slot with HDG. A run of
 // words from SENSOR LOST in Alarm's order (words.h).
 static_assert(uint8_t(Alarm::kFrontEndLost) == 0 && uint8_t(Alarm::kAccuracy) == 4,

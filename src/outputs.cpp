@@ -132,12 +132,10 @@ bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& a
   alarm_checked_ = true;  // one sentence in the slot
   Alarm a;
   if (alarms.due(now_ms, a, bam)) {
-    const bool active = alarms.active(a);
     const bool utc_known = utc.known();
     const uint32_t utc_cs = utc_known ? utc.at(alarms.changed_ms(a)) : 0;
-    alarms.announced(a, now_ms, bam);
-    if (bam) return build_alf(b, alarms, a, utc_known, utc_cs);
-    return build_alr(b, utc_known, utc_cs, alarm_number(a), active, alarms.acknowledged(a), alarm_text(a));
+    alarms.announced(a, now_ms, bam);  // neither its condition nor its acknowledgement changes
+    return build_alert(b, alarms, a, bam, utc_known, utc_cs);
   }
   // Of those waiting, the one due again soonest (earliest deadline first:
   // with no more due than slots come, none is still waiting when due

@@ -77,34 +77,59 @@ COMPASS_NOINLINE void alert_id_fields(nmea::SentenceBuilder& b, int32_t identifi
   b.fixed_field(identifier, 0);
 }
 
+// Alarm i's identifier, instance 1 and its revision: ALF's and each of
+// ALC's entries ",KMZ,1000n,1,r".
+COMPASS_NOINLINE void alert_entry_fields(nmea::SentenceBuilder& b, uint8_t i, uint8_t revision) {
+  alert_id_fields(b, 10001 + int32_t{i});
+  b.char_field('1');
+  b.digits_field(revision, 1);
+}
+
+}  // namespace
+
+namespace {
+
+// ALR's alarm number, condition and acknowledgement.
+inline void alr_fields(nmea::SentenceBuilder& b, uint16_t number, bool active, bool acknowledged) {
+  b.digits_field(number, 3);
+  b.char_field(active ? 'A' : 'V');
+  b.char_field(acknowledged ? 'A' : 'V');
+}
+
 }  // namespace
 
 bool build_alr(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs, uint16_t number,
                bool active, bool acknowledged, const char* text) {
   b.start(kTalker, word::kAlr);
   utc_field(b, utc_known, utc_cs);
-  b.digits_field(number, 3);
-  b.char_field(active ? 'A' : 'V');
-  b.char_field(acknowledged ? 'A' : 'V');
+  alr_fields(b, number, active, acknowledged);
   b.text_field(text);
   return b.finish();
 }
 
-bool build_alf(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool utc_known, uint32_t utc_cs) {
-  b.start(kTalker, word::kAlf);
-  b.digits_field(1, 1);
-  b.digits_field(1, 1);
-  b.digits_field(alarms.next_alf_sequence(), 1);
+bool build_alert(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool bam, bool utc_known, uint32_t utc_cs) {
+  b.start(kTalker, bam ? word::kAlf : word::kAlr);
+  if (bam) {
+    b.char_field('1');
+    b.char_field('1');
+    b.digits_field(alarms.next_alf_sequence(), 1);
+  }
   utc_field(b, utc_known, utc_cs);
-  b.char_field('B');
-  b.char_field(static_cast<uint8_t>(a) < kWarningCount ? 'W' : 'C');
-  b.char_field(alarms.state(a));
-  alert_id_fields(b, 10000 + int32_t{alarm_number(a)});
-  b.digits_field(1, 1);
-  b.digits_field(alarms.revision(a), 1);
-  b.digits_field(alarms.escalation(a), 1);
+  if (bam) {
+    b.char_field('B');
+    b.char_field(static_cast<uint8_t>(a) < kWarningCount ? 'W' : 'C');
+    b.char_field(alarms.state(a));
+    alert_entry_fields(b, static_cast<uint8_t>(a), alarms.revision(a));
+    b.digits_field(alarms.escalation(a), 1);
+  } else {
+    alr_fields(b, alarm_number(a), alarms.active(a), alarms.acknowledged(a));
+  }
   b.text_field(alarm_text(a));
   return b.finish();
+}
+
+bool build_alf(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool utc_known, uint32_t utc_cs) {
+  return build_alert(b, alarms, a, true, utc_known, utc_cs);
 }
 
 bool build_alc(nmea::SentenceBuilder& b, uint8_t total, uint8_t number, uint8_t sequence, uint8_t entries,
@@ -118,9 +143,7 @@ bool build_alc(nmea::SentenceBuilder& b, uint8_t total, uint8_t number, uint8_t 
   b.digits_field(count, 1);
   for (uint8_t i = 0; i < kAlarmCount; ++i) {
     if ((entries & (1u << i)) == 0) continue;
-    alert_id_fields(b, 10001 + int32_t{i});
-    b.digits_field(1, 1);
-    b.digits_field(revisions[i], 1);
+    alert_entry_fields(b, i, revisions[i]);
   }
   return b.finish();
 }

@@ -23,7 +23,7 @@ enum class Alarm : uint8_t {
 };
 
 // ALR's alarm number and description for each.
-uint16_t alarm_number(Alarm a);
+inline uint16_t alarm_number(Alarm a) { return static_cast<uint16_t>(static_cast<uint8_t>(a) + 1u); }
 const char* alarm_text(Alarm a);
 
 class AlarmSet {

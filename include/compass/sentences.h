@@ -56,6 +56,9 @@ bool build_alr(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs, uint16
 // number, instance 1, the revision counter (1-99), the escalation counter
 // (0-9), the title: alarm `a` as `alarms` holds it.
 bool build_alf(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool utc_known, uint32_t utc_cs);
+// Alarm `a` as `alarms` holds it: its ALF with BAM (build_alf), else its
+// ALR (build_alr with alarm_number, active, acknowledged, alarm_text).
+bool build_alert(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool bam, bool utc_known, uint32_t utc_cs);
 // ALC - cyclic alert list: $HCALC,xx,xx,xx,x.x[,KMZ,1000n,1,rr]...*hh, the
 // alerts of `entries` (bit i: alarm i; at most four) at `revisions`;
 // sentence `number` of `total`.
