@@ -105,7 +105,6 @@ void Outputs::begin_cycle(const ChainOutput& out, const Settings& s, const Varia
   slot_open_ = every_cycle_slot_ || cycles_since_hdg_ == 1;  // HDG is never off (validate)
   cycles_since_hdg_ = hdg_due_ ? 0 : static_cast<uint16_t>(cycles_since_hdg_ < 0xFFFF ? cycles_since_hdg_ + 1 : 0xFFFF);
   cursor_ = 0;
-  alarm_checked_ = false;
   hdg_sent_ = false;
 }
 
@@ -128,8 +127,8 @@ bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& a
       return build_hdg(b, hdg_);
     }
   }
-  if (!slot_open_ || alarm_checked_) return false;
-  alarm_checked_ = true;  // one sentence in the slot
+  if (!slot_open_) return false;
+  slot_open_ = false;  // one sentence in the slot
   Alarm a;
   if (alarms.due(now_ms, a, bam)) {
     const bool utc_known = utc.known();

@@ -192,9 +192,7 @@ bool build_raw(nmea::SentenceBuilder& b, const uint16_t words[8], uint8_t missin
 
 bool build_txt(nmea::SentenceBuilder& b, const char* text, const char* word) {
   b.start(kTalker, word::kTxt);
-  b.digits_field(1, 2);
-  b.digits_field(1, 2);
-  b.digits_field(1, 2);
+  for (uint8_t i = 0; i < 3; ++i) b.digits_field(1, 2);  // sentence 1 of 1, message 1
   b.text_field(text);
   if (word != nullptr) b.append_text(' ', word);
   return b.finish();

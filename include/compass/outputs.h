@@ -61,9 +61,8 @@ class Outputs {
   bool hdg_due_ = false;   // HDG goes out this cycle
   uint8_t pending_ = 0;    // bit k: kind k was due and waits for its slot
   uint8_t cursor_ = 0;
-  bool slot_open_ = false;     // this cycle may carry one sentence besides HDG
+  bool slot_open_ = false;     // this cycle may still carry one sentence besides HDG
   bool every_cycle_slot_ = false;  // slots_every_cycle(line_baud)
-  bool alarm_checked_ = false;
   bool hdg_sent_ = false;
   // ROT's flags, with the others: no padding between.
   bool rot_seeded_ = false;
