@@ -1,5 +1,6 @@
 #include "compass/ship_sentences.h"
 
+#include "compass/clear_state.h"
 #include "compass/corrections.h"
 #include "compass/fixed_point.h"
 #include "compass/settings.h"
@@ -136,7 +137,7 @@ COMPASS_NOINLINE void read_acn(const nmea::Sentence& s, ShipSentenceResult& r) {
 
 void read_ship_sentence(const nmea::Sentence& s, uint32_t at_ms, Variation& variation, ShipSpeed& speed, Utc& utc,
                         ShipSentenceResult& r) {
-  r = ShipSentenceResult{};
+  clear_state(r);  // every byte zero: ShipSentenceResult{} (its union's gnss zero, so alert's bytes too)
   const uint8_t n = s.count;
   // No fields: field(0) is empty past the last field kept (nmea_fields.h), so kOther.
   switch (kind_of(s.field(0))) {
