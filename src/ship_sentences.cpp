@@ -86,8 +86,9 @@ COMPASS_NOINLINE void take_rmc_time_and_variation(const nmea::Sentence& s, uint3
   uint32_t cs = 0;
   if (parse_utc(s.field(1), cs)) utc.set(cs, at_ms);
   int32_t var = 0;
-  const bool west = letter(s, 11, 'W');
-  if (parse_fixed(s, 10, 1, var, true) && var >= 0 && var <= kMaxVariationTenths && (west || letter(s, 11, 'E'))) {
+  const char ew = s.length[11] == 1 ? s.line[s.at[11]] : '\0';  // E or W, one letter
+  const bool west = ew == 'W';
+  if (parse_fixed(s, 10, 1, var, true) && var >= 0 && var <= kMaxVariationTenths && (west || ew == 'E')) {
     variation.from_rmc(static_cast<int16_t>(west ? -var : var), at_ms);
   }
 }
