@@ -86,17 +86,18 @@ void Outputs::begin_cycle(const ChainOutput& out, const Settings& s, const Varia
   hdg_.variation = Tenths{variation.valid, variation.tenths};
   true_ = Tenths{out.heading_valid && variation.valid,
                  wrapped_tenths(int32_t{magnetic_.value} + variation.tenths)};
+  hdg_due_ = period_of(s, kHdg) != 0 && countdown_[kHdg] == 0;
   for (uint8_t k = 0; k < kKinds; ++k) {
     const uint16_t period = period_of(s, k);
     const uint8_t bit = static_cast<uint8_t>(1u << k);
-    const bool due = period != 0 && countdown_[k] == 0;
-    if (k == kHdg) hdg_due_ = due;
     if (period == 0) {
       pending_ = static_cast<uint8_t>(pending_ & ~bit);
       continue;
     }
-    if (due && k != kHdg) pending_ = static_cast<uint8_t>(pending_ | bit);
-    if (countdown_[k] == 0) countdown_[k] = static_cast<uint16_t>(period / s.control_period_ms);
+    if (countdown_[k] == 0) {
+      pending_ = static_cast<uint8_t>(pending_ | bit);  // HDG's bit 0 is never read: HDG goes by hdg_due_
+      countdown_[k] = static_cast<uint16_t>(period / s.control_period_ms);
+    }
     --countdown_[k];
   }
   // Slots (settings.h), an alarm first. Where not every cycle is one, HDG

@@ -59,7 +59,7 @@ class Outputs {
   uint16_t countdown_[kKinds] = {};
   uint16_t cycles_since_hdg_ = 0;
   bool hdg_due_ = false;   // HDG goes out this cycle
-  uint8_t pending_ = 0;    // bit k: kind k was due and waits for its slot
+  uint8_t pending_ = 0;    // bit k: kind k was due and waits for its slot (HDG's, bit 0, unread)
   uint8_t cursor_ = 0;
   bool slot_open_ = false;     // this cycle may still carry one sentence besides HDG
   bool every_cycle_slot_ = false;  // slots_every_cycle(line_baud)
