@@ -60,7 +60,9 @@ bool parse_utc(const Field& f, uint32_t& cs) {
   const uint16_t mm = static_cast<uint16_t>((f.p[2] - '0') * 10 + (f.p[3] - '0'));
   const Field sec{f.p + 4, static_cast<uint8_t>(f.n - 4)};
   int32_t ss_x100 = 0;
-  if (hh > 23 || mm > 59 || !parse_fixed(sec, 2, ss_x100, true) || ss_x100 < 0 || ss_x100 > 6099) return false;
+  if (hh > 23 || mm > 59 || !parse_fixed(sec, 2, ss_x100, true) || static_cast<uint32_t>(ss_x100) > 6099u) {
+    return false;  // ss 0..60.99
+  }
   cs = (uint32_t{hh} * 60u + mm) * 6000u + static_cast<uint32_t>(ss_x100);
   return true;
 }
@@ -88,7 +90,9 @@ COMPASS_NOINLINE void take_rmc_time_and_variation(const nmea::Sentence& s, uint3
   int32_t var = 0;
   const char ew = s.length[11] == 1 ? s.line[s.at[11]] : '\0';  // E or W, one letter
   const bool west = ew == 'W';
-  if (parse_fixed(s, 10, 1, var, true) && var >= 0 && var <= kMaxVariationTenths && (west || ew == 'E')) {
+  // 0..180.0 as one unsigned compare (a negative is above it).
+  if (parse_fixed(s, 10, 1, var, true) && static_cast<uint32_t>(var) <= uint32_t{kMaxVariationTenths} &&
+      (west || ew == 'E')) {
     variation.from_rmc(static_cast<int16_t>(west ? -var : var), at_ms);
   }
 }
@@ -116,17 +120,19 @@ bool acn_time_ok(const char* t, uint8_t n) {
 COMPASS_NOINLINE void read_acn(const nmea::Sentence& s, ShipSentenceResult& r) {
   int32_t id = 0, instance = 0;
   const char command = s.line[s.at[5]];
+  // The instance, if given, 1..999999 (as below, a range by one unsigned compare).
   if (s.count != 7 || !letter(s, 6, 'C') || s.length[5] != 1 ||
       (command != 'A' && command != 'Q' && command != 'O' && command != 'S') ||
       (!s.empty(1) && !acn_time_ok(s.line + s.at[1], s.length[1])) || !parse_fixed(s, 3, 0, id) ||
-      (!s.empty(4) && (!parse_fixed(s, 4, 0, instance) || instance < 1 || instance > 999999))) {
+      (!s.empty(4) && (!parse_fixed(s, 4, 0, instance) || static_cast<uint32_t>(instance) - 1u >= 999999u))) {
     return;
   }
   uint8_t target = kAcnEveryAlert;
   if (s.empty(2)) {
     if (id != 0) return;  // a standardized alert: the unit has none
   } else {
-    if (!s.is(2, word::kKmz) || id < 10000 || id > 9999999) return;  // another source's, or not an identifier
+    // Another source's, or not an identifier (10000..9999999).
+    if (!s.is(2, word::kKmz) || static_cast<uint32_t>(id) - 10000u > 9989999u) return;
     const uint32_t k = static_cast<uint32_t>(id - 10001);
     target = k < kAlarmCount && instance == 1 ? static_cast<uint8_t>(k) : uint8_t{kAcnNotOurs};
   }
@@ -166,7 +172,7 @@ void read_ship_sentence(const nmea::Sentence& s, uint32_t at_ms, Variation& vari
       break;
     case kAck: {
       int32_t id = 0;
-      if (n >= 2 && parse_fixed(s, 1, 0, id) && id > 0 && id < 1000) {
+      if (n >= 2 && parse_fixed(s, 1, 0, id) && static_cast<uint32_t>(id) - 1u < 999u) {  // 1..999
         r.acknowledged = static_cast<uint16_t>(id);
       }
       break;
