@@ -2,9 +2,16 @@
 
 #include "compass/angle.h"
 #include "compass/fixed_point.h"
+#include "compass/words.h"
 
 namespace compass {
 namespace {
+
+static_assert(word::offset(word::Id::kHdm) == word::offset(word::Id::kHdg) + 4u * 1 &&
+                  word::offset(word::Id::kHdt) == word::offset(word::Id::kHdg) + 4u * 2 &&
+                  word::offset(word::Id::kThs) == word::offset(word::Id::kHdg) + 4u * 3 &&
+                  word::offset(word::Id::kRot) == word::offset(word::Id::kHdg) + 4u * 4,
+              "HDG, HDM, HDT, THS, ROT: three letters each, in Kind's order");
 
 uint16_t period_of(const Settings& s, uint8_t kind) {
   return s.sentence_period_ms[kind < kSlotKinds ? kind : kSlotKinds - 1u];
@@ -79,17 +86,18 @@ void Outputs::begin_cycle(const ChainOutput& out, const Settings& s, const Varia
   hdg_.variation = Tenths{variation.valid, variation.tenths};
   true_ = Tenths{out.heading_valid && variation.valid,
                  wrapped_tenths(int32_t{magnetic_.value} + variation.tenths)};
+  hdg_due_ = period_of(s, kHdg) != 0 && countdown_[kHdg] == 0;
   for (uint8_t k = 0; k < kKinds; ++k) {
     const uint16_t period = period_of(s, k);
     const uint8_t bit = static_cast<uint8_t>(1u << k);
-    const bool due = period != 0 && countdown_[k] == 0;
-    if (k == kHdg) hdg_due_ = due;
     if (period == 0) {
       pending_ = static_cast<uint8_t>(pending_ & ~bit);
       continue;
     }
-    if (due && k != kHdg) pending_ = static_cast<uint8_t>(pending_ | bit);
-    if (countdown_[k] == 0) countdown_[k] = static_cast<uint16_t>(period / s.control_period_ms);
+    if (countdown_[k] == 0) {
+      pending_ = static_cast<uint8_t>(pending_ | bit);  // HDG's bit 0 is never read: HDG goes by hdg_due_
+      countdown_[k] = static_cast<uint16_t>(period / s.control_period_ms);
+    }
     --countdown_[k];
   }
   // Slots (settings.h), an alarm first. Where not every cycle is one, HDG
@@ -98,7 +106,6 @@ void Outputs::begin_cycle(const ChainOutput& out, const Settings& s, const Varia
   slot_open_ = every_cycle_slot_ || cycles_since_hdg_ == 1;  // HDG is never off (validate)
   cycles_since_hdg_ = hdg_due_ ? 0 : static_cast<uint16_t>(cycles_since_hdg_ < 0xFFFF ? cycles_since_hdg_ + 1 : 0xFFFF);
   cursor_ = 0;
-  alarm_checked_ = false;
   hdg_sent_ = false;
 }
 
@@ -121,16 +128,14 @@ bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& a
       return build_hdg(b, hdg_);
     }
   }
-  if (!slot_open_ || alarm_checked_) return false;
-  alarm_checked_ = true;  // one sentence in the slot
+  if (!slot_open_) return false;
+  slot_open_ = false;  // one sentence in the slot
   Alarm a;
   if (alarms.due(now_ms, a, bam)) {
-    const bool active = alarms.active(a);
     const bool utc_known = utc.known();
     const uint32_t utc_cs = utc_known ? utc.at(alarms.changed_ms(a)) : 0;
-    alarms.announced(a, now_ms, bam);
-    if (bam) return build_alf(b, alarms, a, utc_known, utc_cs);
-    return build_alr(b, utc_known, utc_cs, alarm_number(a), active, alarms.acknowledged(a), alarm_text(a));
+    alarms.announced(a, now_ms, bam);  // neither its condition nor its acknowledgement changes
+    return build_alert(b, alarms, a, bam, utc_known, utc_cs);
   }
   // Of those waiting, the one due again soonest (earliest deadline first:
   // with no more due than slots come, none is still waiting when due
@@ -141,18 +146,16 @@ bool Outputs::next(nmea::SentenceBuilder& b, const ChainOutput& out, AlarmSet& a
   }
   if (k != kKinds) {
     pending_ = static_cast<uint8_t>(pending_ & ~(1u << k));
-    switch (k) {
-      case kHdm:
-        return build_hdm(b, magnetic_);
-      case kHdt:
-        return build_hdt(b, true_);
-      case kThs:
-        return build_ths(b, true_, 'A');
-      case kRot:
-        return build_rot(b, rot_valid_, rot_tenths_);
-      default:
-        return build_xdr(b, out.tilt_valid, tenths_within(out.pitch_cdeg, 1800), tenths_within(out.roll_cdeg, 1800));
+    if (k == kXdr) {
+      return build_xdr(b, out.tilt_valid, tenths_within(out.pitch_cdeg, 1800), tenths_within(out.roll_cdeg, 1800));
     }
+    // HDM, HDT, THS, ROT: build_hdm, build_hdt, build_ths (mode A) and
+    // build_rot as sentences.cpp has them, their formatters a run from HDG.
+    const bool rot = k == kRot;
+    const Tenths& t = k == kHdm ? magnetic_ : true_;
+    const bool valid = rot ? rot_valid_ : t.valid;
+    return build_value_letter(b, word::kHdg + 4u * k, valid, rot ? int32_t{rot_tenths_} : int32_t{t.value},
+                              k == kHdm ? 'M' : (k == kHdt ? 'T' : (valid ? 'A' : 'V')));
   }
   return bam && next_bam(b, alarms, s);
 }

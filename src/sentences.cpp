@@ -33,32 +33,29 @@ bool build_hdg(nmea::SentenceBuilder& b, const HdgData& d) {
   return b.finish();
 }
 
-bool build_hdm(nmea::SentenceBuilder& b, const Tenths& magnetic) {
-  b.start(kTalker, word::kHdm);
-  heading_field(b, magnetic);
-  b.char_field('M');
+// HDM, HDT, THS and ROT share one layout: a value (null when not valid)
+// and a letter.
+bool build_value_letter(nmea::SentenceBuilder& b, const char* formatter, bool valid, int32_t tenths, char letter) {
+  b.start(kTalker, formatter);
+  b.fixed_or_null_field(valid, tenths, 1);
+  b.char_field(letter);
   return b.finish();
+}
+
+bool build_hdm(nmea::SentenceBuilder& b, const Tenths& magnetic) {
+  return build_value_letter(b, word::kHdm, magnetic.valid, magnetic.value, 'M');
 }
 
 bool build_hdt(nmea::SentenceBuilder& b, const Tenths& true_heading) {
-  b.start(kTalker, word::kHdt);
-  heading_field(b, true_heading);
-  b.char_field('T');
-  return b.finish();
+  return build_value_letter(b, word::kHdt, true_heading.valid, true_heading.value, 'T');
 }
 
 bool build_ths(nmea::SentenceBuilder& b, const Tenths& true_heading, char mode) {
-  b.start(kTalker, word::kThs);
-  heading_field(b, true_heading);
-  b.char_field(true_heading.valid ? mode : 'V');
-  return b.finish();
+  return build_value_letter(b, word::kThs, true_heading.valid, true_heading.value, true_heading.valid ? mode : 'V');
 }
 
 bool build_rot(nmea::SentenceBuilder& b, bool valid, int32_t tenths_per_minute) {
-  b.start(kTalker, word::kRot);
-  b.fixed_or_null_field(valid, tenths_per_minute, 1);
-  b.char_field(valid ? 'A' : 'V');
-  return b.finish();
+  return build_value_letter(b, word::kRot, valid, tenths_per_minute, valid ? 'A' : 'V');
 }
 
 namespace {
@@ -80,34 +77,59 @@ COMPASS_NOINLINE void alert_id_fields(nmea::SentenceBuilder& b, int32_t identifi
   b.fixed_field(identifier, 0);
 }
 
+// Alarm i's identifier, instance 1 and its revision: ALF's and each of
+// ALC's entries ",KMZ,1000n,1,r".
+COMPASS_NOINLINE void alert_entry_fields(nmea::SentenceBuilder& b, uint8_t i, uint8_t revision) {
+  alert_id_fields(b, 10001 + int32_t{i});
+  b.char_field('1');
+  b.digits_field(revision, 1);
+}
+
+}  // namespace
+
+namespace {
+
+// ALR's alarm number, condition and acknowledgement.
+inline void alr_fields(nmea::SentenceBuilder& b, uint16_t number, bool active, bool acknowledged) {
+  b.digits_field(number, 3);
+  b.char_field(active ? 'A' : 'V');
+  b.char_field(acknowledged ? 'A' : 'V');
+}
+
 }  // namespace
 
 bool build_alr(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs, uint16_t number,
                bool active, bool acknowledged, const char* text) {
   b.start(kTalker, word::kAlr);
   utc_field(b, utc_known, utc_cs);
-  b.digits_field(number, 3);
-  b.char_field(active ? 'A' : 'V');
-  b.char_field(acknowledged ? 'A' : 'V');
+  alr_fields(b, number, active, acknowledged);
   b.text_field(text);
   return b.finish();
 }
 
-bool build_alf(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool utc_known, uint32_t utc_cs) {
-  b.start(kTalker, word::kAlf);
-  b.digits_field(1, 1);
-  b.digits_field(1, 1);
-  b.digits_field(alarms.next_alf_sequence(), 1);
+bool build_alert(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool bam, bool utc_known, uint32_t utc_cs) {
+  b.start(kTalker, bam ? word::kAlf : word::kAlr);
+  if (bam) {
+    b.char_field('1');
+    b.char_field('1');
+    b.digits_field(alarms.next_alf_sequence(), 1);
+  }
   utc_field(b, utc_known, utc_cs);
-  b.char_field('B');
-  b.char_field(static_cast<uint8_t>(a) < kWarningCount ? 'W' : 'C');
-  b.char_field(alarms.state(a));
-  alert_id_fields(b, 10000 + int32_t{alarm_number(a)});
-  b.digits_field(1, 1);
-  b.digits_field(alarms.revision(a), 1);
-  b.digits_field(alarms.escalation(a), 1);
+  if (bam) {
+    b.char_field('B');
+    b.char_field(static_cast<uint8_t>(a) < kWarningCount ? 'W' : 'C');
+    b.char_field(alarms.state(a));
+    alert_entry_fields(b, static_cast<uint8_t>(a), alarms.revision(a));
+    b.digits_field(alarms.escalation(a), 1);
+  } else {
+    alr_fields(b, alarm_number(a), alarms.active(a), alarms.acknowledged(a));
+  }
   b.text_field(alarm_text(a));
   return b.finish();
+}
+
+bool build_alf(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool utc_known, uint32_t utc_cs) {
+  return build_alert(b, alarms, a, true, utc_known, utc_cs);
 }
 
 bool build_alc(nmea::SentenceBuilder& b, uint8_t total, uint8_t number, uint8_t sequence, uint8_t entries,
@@ -121,9 +143,7 @@ bool build_alc(nmea::SentenceBuilder& b, uint8_t total, uint8_t number, uint8_t 
   b.digits_field(count, 1);
   for (uint8_t i = 0; i < kAlarmCount; ++i) {
     if ((entries & (1u << i)) == 0) continue;
-    alert_id_fields(b, 10001 + int32_t{i});
-    b.digits_field(1, 1);
-    b.digits_field(revisions[i], 1);
+    alert_entry_fields(b, i, revisions[i]);
   }
   return b.finish();
 }
@@ -172,9 +192,7 @@ bool build_raw(nmea::SentenceBuilder& b, const uint16_t words[8], uint8_t missin
 
 bool build_txt(nmea::SentenceBuilder& b, const char* text, const char* word) {
   b.start(kTalker, word::kTxt);
-  b.digits_field(1, 2);
-  b.digits_field(1, 2);
-  b.digits_field(1, 2);
+  for (uint8_t i = 0; i < 3; ++i) b.digits_field(1, 2);  // sentence 1 of 1, message 1
   b.text_field(text);
   if (word != nullptr) b.append_text(' ', word);
   return b.finish();

@@ -39,6 +39,9 @@ bool build_ths(nmea::SentenceBuilder& b, const Tenths& true_heading, char mode);
 // ROT - rate of turn:  $HCROT,x.x,A*hh, degrees per minute, negative to
 // port; A data valid, V invalid.
 bool build_rot(nmea::SentenceBuilder& b, bool valid, int32_t tenths_per_minute);
+// The four's layout: $HC<formatter>,x.x,<letter>*hh, the value null when
+// not valid (Outputs calls it for each, and the four above are it).
+bool build_value_letter(nmea::SentenceBuilder& b, const char* formatter, bool valid, int32_t tenths, char letter);
 // ALR - set alarm state:  $HCALR,hhmmss.ss,xxx,A,A,c--c*hh: UTC of the
 // last change (null until a GNSS has given UTC), alarm number, condition
 // (A threshold exceeded, V not), acknowledgement (A acknowledged, V not),
@@ -53,6 +56,9 @@ bool build_alr(nmea::SentenceBuilder& b, bool utc_known, uint32_t utc_cs, uint16
 // number, instance 1, the revision counter (1-99), the escalation counter
 // (0-9), the title: alarm `a` as `alarms` holds it.
 bool build_alf(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool utc_known, uint32_t utc_cs);
+// Alarm `a` as `alarms` holds it: its ALF with BAM (build_alf), else its
+// ALR (build_alr with alarm_number, active, acknowledged, alarm_text).
+bool build_alert(nmea::SentenceBuilder& b, AlarmSet& alarms, Alarm a, bool bam, bool utc_known, uint32_t utc_cs);
 // ALC - cyclic alert list: $HCALC,xx,xx,xx,x.x[,KMZ,1000n,1,rr]...*hh, the
 // alerts of `entries` (bit i: alarm i; at most four) at `revisions`;
 // sentence `number` of `total`.
