@@ -112,19 +112,28 @@ SinCos sin_cos_q30(int32_t angle_mdeg) {
 }
 
 uint32_t isqrt64(uint64_t n) {
-  uint64_t root = 0;
-  uint64_t bit = uint64_t{1} << 62;
-  while (bit > n) bit >>= 2;
-  while (bit != 0) {
-    if (n >= root + bit) {
-      n -= root + bit;
-      root = (root >> 1) + bit;
+  // Two bits of n a step, from the top, in 32 bits: with root =
+  // floor(sqrt(m)) of the bits m taken so far and rem = m - root^2 (0 <=
+  // rem <= 2 root), the next two bits d make m' = 4m + d, and root' = 2 root
+  // + 1 when (2 root + 1)^2 <= m', i.e. 4 rem + d >= 4 root + 1: rem > root,
+  // or rem == root and d != 0. Then rem' = 4 (rem - root) + d - 1, else 4
+  // rem + d. root < 2^31 before the last step, so every rem' <= 2 root' fits
+  // 32 bits but the last's, which is not used (unsigned: it wraps harmlessly).
+  uint32_t root = 0, rem = 0;
+  uint32_t w = static_cast<uint32_t>(n >> 32);
+  for (uint8_t i = 0; i < 32; ++i) {
+    if (i == 16) w = static_cast<uint32_t>(n);
+    const uint32_t d = w >> 30;
+    w <<= 2;
+    if (rem > root || (rem == root && d != 0)) {
+      rem = 4u * (rem - root) + d - 1u;
+      root = 2u * root + 1u;
     } else {
-      root >>= 1;
+      rem = 4u * rem + d;
+      root = 2u * root;
     }
-    bit >>= 2;
   }
-  return static_cast<uint32_t>(root);
+  return root;
 }
 
 }  // namespace compass

@@ -95,5 +95,60 @@ TEST(Isqrt, IsTheFloorOfTheSquareRoot) {
   EXPECT_EQ(isqrt64(UINT64_MAX), 4294967295u);
 }
 
+// The 64-bit bit-by-bit square root that isqrt64 was until its 32-bit
+// form (trig.cpp): the two must agree on every input, checked here on the
+// edges (squares and their neighbours at every size, powers of two, masks)
+// and on millions of random values of every bit length, each also checked to
+// be floor(sqrt).
+uint32_t isqrt64_in_64_bits(uint64_t n) {
+  uint64_t root = 0;
+  uint64_t bit = uint64_t{1} << 62;
+  while (bit > n) bit >>= 2;
+  while (bit != 0) {
+    if (n >= root + bit) {
+      n -= root + bit;
+      root = (root >> 1) + bit;
+    } else {
+      root >>= 1;
+    }
+    bit >>= 2;
+  }
+  return static_cast<uint32_t>(root);
+}
+
+// r = floor(sqrt(n)): r^2 <= n < (r + 1)^2, i.e. n - r^2 <= 2r (r < 2^32,
+// so nothing overflows).
+bool is_floor_sqrt(uint64_t n, uint64_t r) { return r < (uint64_t{1} << 32) && r * r <= n && n - r * r <= 2 * r; }
+
+void expect_same_root(uint64_t n) {
+  const uint32_t r = isqrt64(n);
+  ASSERT_EQ(r, isqrt64_in_64_bits(n)) << n;
+  ASSERT_TRUE(is_floor_sqrt(n, r)) << n;
+}
+
+TEST(Isqrt, AgreesWithTheSixtyFourBitForm) {
+  for (uint64_t n = 0; n < 70000; ++n) expect_same_root(n);
+  for (uint8_t k = 0; k < 64; ++k) {
+    const uint64_t p = uint64_t{1} << k;
+    for (uint64_t v : {p - 1, p, p + 1, ~uint64_t{0} >> k, ~uint64_t{0} << k, ~p}) expect_same_root(v);
+  }
+  // Squares and their neighbours, r up to 2^32 - 1 (the largest root).
+  std::mt19937_64 rng(11);
+  for (int i = 0; i < 200000; ++i) {
+    uint64_t r = (rng() >> 32) >> (rng() % 33);
+    if (i < 64) r = (uint64_t{1} << (i / 2)) - (i & 1);  // 2^j and 2^j - 1
+    if (i >= 64 && i < 96) r = 0xFFFFFFFFu - static_cast<uint64_t>(i - 64);
+    const uint64_t sq = r * r;
+    expect_same_root(sq);
+    if (sq > 0) expect_same_root(sq - 1);
+    expect_same_root(sq + r);
+    expect_same_root(sq + 2 * r);  // (r+1)^2 - 1
+    if (r < 0xFFFFFFFFu) expect_same_root(sq + 2 * r + 1);  // (r+1)^2
+  }
+  for (int i = 0; i < 3000000; ++i) expect_same_root(rng() >> (rng() % 64));
+  expect_same_root(UINT64_MAX);
+  expect_same_root(UINT64_MAX - 1);
+}
+
 }  // namespace
 }  // namespace compass
