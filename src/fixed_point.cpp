@@ -2,9 +2,16 @@
 
 namespace compass {
 
-int32_t round_shift(int32_t v, uint8_t k) { return k == 0 ? v : floor_shift(v + (int32_t{1} << (k - 1u)), k); }
+// floor((v + 2^(k-1)) / 2^k) = floor((q + 1) / 2) with q = floor(v / 2^(k-1)):
+// v = q 2^(k-1) + r, 0 <= r < 2^(k-1), and r adds less than a half. One
+// shift by a variable, no constant of k.
+int32_t round_shift(int32_t v, uint8_t k) {
+  return k == 0 ? v : floor_shift(floor_shift(v, static_cast<uint8_t>(k - 1u)) + 1, 1);
+}
 
-int64_t round_shift64(int64_t v, uint8_t k) { return k == 0 ? v : floor_shift64(v + (int64_t{1} << (k - 1u)), k); }
+int64_t round_shift64(int64_t v, uint8_t k) {
+  return k == 0 ? v : floor_shift64(floor_shift64(v, static_cast<uint8_t>(k - 1u)) + 1, 1);
+}
 
 namespace {
 uint32_t magnitude(int32_t n) { return n < 0 ? 0u - static_cast<uint32_t>(n) : static_cast<uint32_t>(n); }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iterator>
+#include <random>
 #include <vector>
 
 namespace compass {
@@ -35,6 +36,42 @@ TEST(RoundShift, RoundsToNearestWithHalvesUp) {
           << v << " k=" << int(k);
     }
   }
+}
+
+// round_shift and round_shift64 shift once by k - 1 and round the last
+// bit (fixed_point.cpp); here against floor((v + 2^(k-1)) / 2^k), their
+// former form, for every k and sign, the edges and random values, and
+// against the exact quotient rounded in long double where it is exact.
+TEST(RoundShift, AgreesWithAddingTheHalfFirst) {
+  std::mt19937_64 rng(3);
+  for (uint8_t k = 1; k < 31; ++k) {
+    std::vector<int32_t> vs(std::begin(kEdges), std::end(kEdges));
+    for (int32_t v : {INT32_MIN, INT32_MIN + 1, INT32_MAX - (int32_t{1} << (k - 1))}) vs.push_back(v);
+    for (int i = 0; i < 20000; ++i) {
+      vs.push_back(floor_shift(static_cast<int32_t>(rng() >> 33) * ((i & 1) ? 1 : -1), static_cast<uint8_t>(i % 31)));
+    }
+    for (int32_t v : vs) {
+      if (v > INT32_MAX - (int32_t{1} << (k - 1))) continue;  // the former form overflowed
+      ASSERT_EQ(round_shift(v, k), floor_shift(v + (int32_t{1} << (k - 1)), k)) << v << " k=" << int(k);
+    }
+  }
+  for (uint8_t k = 1; k < 63; ++k) {
+    const int64_t half = int64_t{1} << (k - 1);
+    std::vector<int64_t> vs = {0, 1, -1, half, -half, half - 1, -half - 1, half | 1, -(half | 1), INT64_MIN, INT64_MAX - half};
+    for (int i = 0; i < 20000; ++i) {
+      vs.push_back(floor_shift64(static_cast<int64_t>(rng() >> 1) * ((i & 1) ? 1 : -1), static_cast<uint8_t>(i % 63)));
+    }
+    for (int64_t v : vs) {
+      if (v > INT64_MAX - half) continue;  // the former form overflowed
+      ASSERT_EQ(round_shift64(v, k), floor_shift64(v + half, k)) << v << " k=" << int(k);
+      if (v > -(int64_t{1} << 60) && v < (int64_t{1} << 60)) {
+        const long double exact = static_cast<long double>(v) / std::ldexp(1.0L, k);  // 64-bit mantissa: exact
+        ASSERT_EQ(round_shift64(v, k), static_cast<int64_t>(std::floor(exact + 0.5L))) << v << " k=" << int(k);
+      }
+    }
+  }
+  EXPECT_EQ(round_shift(12345, 0), 12345);
+  EXPECT_EQ(round_shift64(-12345, 0), -12345);
 }
 
 TEST(DivRound, RoundsHalvesAwayFromZeroLikeStdRound) {
