@@ -33,6 +33,10 @@ COMPASS_NOINLINE int32_t held_quotient(int64_t n, int32_t d) {
 }
 int32_t held_quotient(int32_t a, int32_t b, int32_t d) { return held_quotient(mul_wide(a, b), d); }
 
+// acc += a b: out of line, the 64-bit sum is loaded and stored here once,
+// not at each of the fit's sums.
+COMPASS_NOINLINE void add_product(int64_t& acc, int32_t a, int32_t b) { acc += mul_wide(a, b); }
+
 // psi = (x^2, xy, y^2, x, y, 1) in Q13 for a mean (x, y) in Q13.
 void psi(int32_t x, int32_t y, int32_t out[kTerms + 1]) {
   out[0] = round_shift(x * x, kMeanBits);
@@ -84,7 +88,8 @@ bool Gram::back_substitute() {
     // and the right side in Q46 stay under 2^58. The pivot is at least
     // kMinPivot (eliminate).
     int64_t acc = mul_wide(row[kTerms - i], kOne);
-    for (uint8_t j = static_cast<uint8_t>(i + 1); j < kTerms; ++j) acc -= mul_wide(row[j - i], coefficient(j));
+    // -x_j: |x_j| < 2^24.
+    for (uint8_t j = static_cast<uint8_t>(i + 1); j < kTerms; ++j) add_product(acc, row[j - i], -coefficient(j));
     const int32_t x = held_quotient(acc, row[0]);
     if (x >= kCoefficientLimit || x <= -kCoefficientLimit) return false;
     at(i, kTerms) = x;  // row i's right side is spent: x_i takes its place
@@ -104,9 +109,9 @@ uint16_t misfit_permille(const Gram& g, const int16_t (&means)[2][kSectors], boo
     // |A..E| < 2^24 and |psi| <= 2^13: the value in Q33 below 2^40, its
     // misfit in Q20 below 2^28, the square below 2^56, 18 of them in 64 bits.
     int64_t value = 0;
-    for (uint8_t i = 0; i < kTerms; ++i) value += mul_wide(g.coefficient(i), p[i]);
+    for (uint8_t i = 0; i < kTerms; ++i) add_product(value, g.coefficient(i), p[i]);
     const int32_t r = target - static_cast<int32_t>(round_shift64(value, 13));
-    sum_sq += mul_wide(r, r);
+    add_product(sum_sq, r, r);
     ++n;
   }
   // The misfit is r / 2 of the radius: 500 r per mille. n >= 17 (the
@@ -118,9 +123,9 @@ uint16_t misfit_permille(const Gram& g, const int16_t (&means)[2][kSectors], boo
 }
 
 bool to_calibration(const Gram& g, const Frame& f, bool of_means, SensorCalibration& out) {
-  int32_t c[kTerms];  // A, B, C, D, E in Q20, each below 2^24 (back_substitute)
-  for (uint8_t i = 0; i < kTerms; ++i) c[i] = g.coefficient(i);
-  const int32_t A = c[0], B = c[1], C = c[2];
+  // A, B, C, D, E in Q20, each below 2^24 (back_substitute).
+  const int32_t A = g.coefficient(0), B = g.coefficient(1), C = g.coefficient(2), D = g.coefficient(3),
+                E = g.coefficient(4);
   if (A <= 0 || C <= 0) return false;
   // Q0 = [A B/2; B/2 C]; an ellipse needs det Q0 = AC - B^2/4 > 0 (each
   // product below 2^28 in Q20).
@@ -133,7 +138,7 @@ bool to_calibration(const Gram& g, const Frame& f, bool of_means, SensorCalibrat
   int32_t p0[2];
   int32_t k = kOne;
   for (uint8_t i = 0; i < 2; ++i) {
-    const int32_t own = c[3 + i], other = c[4 - i], diagonal = c[2 - 2 * i];
+    const int32_t own = i == 0 ? D : E, other = i == 0 ? E : D, diagonal = i == 0 ? C : A;
     p0[i] = mul_div(mul_q(B, other) - 2 * mul_q(diagonal, own), kOne, 4 * det);
     if (p0[i] > kOne || p0[i] < -kOne) return false;
     k -= mul_q(own, p0[i]) / 2;
@@ -166,9 +171,9 @@ bool to_calibration(const Gram& g, const Frame& f, bool of_means, SensorCalibrat
   if (out.g11_q16 > 2 * gamma1 || out.g11_q16 < gamma1 / 2) return false;
   // Centres within the frame: offsets within the extremes,
   // (16 mid2x + 32 (o - mid)) / 32 with 32 (o - mid) = x0 span / 2^16.
-  int16_t* offset[2] = {&out.offset1, &out.offset2};
   for (uint8_t i = 0; i < 2; ++i) {
-    *offset[i] = static_cast<int16_t>(round_shift(16 * f.mid2x[i] + mul_shift<16>(p0[i], f.span[i]), 5));
+    *(i == 0 ? &out.offset1 : &out.offset2) =
+        static_cast<int16_t>(round_shift(16 * f.mid2x[i] + mul_shift<16>(p0[i], f.span[i]), 5));
   }
   out.field = kCalibratedField;
   return true;
