@@ -20,8 +20,8 @@ uint8_t sector_of(uint16_t bearing_tenths) {
 }
 
 // A 24-bit sum kept as a 16-bit high part and an 8-bit low part:
-// sum = high 2^8 + low, low in [0, 255].
-void add24(int16_t& high, uint8_t& low, int16_t v) {
+// sum = high 2^8 + low, low in [0, 255]. Out of line: add takes two.
+COMPASS_NOINLINE void add24(int16_t& high, uint8_t& low, int16_t v) {
   const int32_t t = int32_t{low} + v;
   high = static_cast<int16_t>(high + floor_shift(t, 8));
   low = static_cast<uint8_t>(static_cast<uint32_t>(t) & 0xFFu);
@@ -82,9 +82,9 @@ void CalibrationSession::add(int16_t s1, int16_t s2, uint16_t bearing_tenths) {
   if (s2 > e.max2) e.max2 = s2;
   if (s2 < e.min2) e.min2 = s2;
 
+  const bool taken = takes(bearing_tenths, l.u.collect.turn);
   const uint8_t k = sector_of(bearing_tenths);
   uint8_t& n = l.u.collect.n[k];
-  const bool taken = takes(bearing_tenths, l.u.collect.turn);
   if (bearing_tenths < 3600u) l.u.collect.bearing = bearing_tenths;
   if (taken && n < kSectorSamples) {
     add24(l.high[0][k], l.u.collect.low[0][k], s1);
@@ -120,10 +120,10 @@ bool CalibrationSession::takes(uint16_t bearing_tenths, int16_t& turn) const {
 }
 
 // Out of line: its four sums stood in each of its callers.
-COMPASS_NOINLINE conic::Frame CalibrationSession::frame() const {
+COMPASS_NOINLINE void CalibrationSession::frame(conic::Frame& f) const {
   const Extremes& e = shared_.level.e;
-  return conic::Frame{{int32_t{e.max1} + e.min1, int32_t{e.max2} + e.min2},
-                      {int32_t{e.max1} - e.min1, int32_t{e.max2} - e.min2}};
+  f = conic::Frame{{int32_t{e.max1} + e.min1, int32_t{e.max2} + e.min2},
+                   {int32_t{e.max1} - e.min1, int32_t{e.max2} - e.min2}};
 }
 
 void CalibrationSession::to_mean(uint8_t k) {
@@ -131,7 +131,8 @@ void CalibrationSession::to_mean(uint8_t k) {
   // span in Q13: |2 sum - n mid2x| <= n span < 2^24, and the mean lies
   // within its samples' extremes, so within +/-2^13.
   Shared::Level& l = shared_.level;
-  const conic::Frame f = frame();
+  conic::Frame f;
+  frame(f);
   const int32_t n = l.u.collect.n[k];
   for (uint8_t a = 0; a < 2; ++a) {
     const int32_t sum = int32_t{l.high[a][k]} * 256 + l.u.collect.low[a][k];
@@ -161,7 +162,7 @@ bool CalibrationSession::paper_conic() {
   const int32_t cos2 = (int32_t{1} << 20) - mul_shift<20>(s, s);
   conic::Gram& g = shared_.level.u.gram;
   g.at(0, conic::kTerms) = g.at(2, conic::kTerms) = mul_div(int32_t{1} << 20, int32_t{1} << 20, cos2);
-  g.at(1, conic::kTerms) = mul_div(-2 * s, int32_t{1} << 20, cos2);
+  g.at(1, conic::kTerms) = mul_div(s, -(int32_t{1} << 21), cos2);  // -2 s, exactly the same product
   g.at(3, conic::kTerms) = g.at(4, conic::kTerms) = 0;
   return true;
 }
@@ -182,9 +183,13 @@ void CalibrationSession::begin_finish(CalibrationMethod method, int16_t variatio
   state_ = State::kFinishing;
 }
 
-// Out of line: built for each of the deviation fit's steps.
-COMPASS_NOINLINE DeviationSwing::Lent CalibrationSession::lent() {
-  return DeviationSwing::Lent{&result_.fitted, &shared_.deviation, &result_.deviation, variation_tenths_};
+// The deviation fit's first step, or its next, lent what it needs: out of
+// line, the loan built once.
+COMPASS_NOINLINE bool CalibrationSession::deviation_step(bool first) {
+  const DeviationSwing::Lent l{&result_.fitted, &shared_.deviation, &result_.deviation, variation_tenths_};
+  if (!first) return deviation_.step(l);
+  deviation_.begin_finish(l);
+  return false;
 }
 
 void CalibrationSession::done(CalibrationVerdict v) {
@@ -206,14 +211,15 @@ uint8_t CalibrationSession::next_step_weight() const {
 bool CalibrationSession::step() {
   if (state_ != State::kFinishing) return true;
   Shared::Level& l = shared_.level;
+  const bool ellipse = method_ == CalibrationMethod::kEllipseFit;
   switch (stage_) {
     case Stage::kCheck: {
-      const conic::Frame f = frame();
+      const Extremes& e = l.e;  // the frame's spans
       if (n_ < kMinSamples) {
         done(CalibrationVerdict::kTooFewSamples);
       } else if (result_.quality.sectors_covered < kMinSectors) {
         done(CalibrationVerdict::kPoorCoverage);
-      } else if (f.span[0] < kMinSpan || f.span[1] < kMinSpan) {
+      } else if (int32_t{e.max1} - e.min1 < kMinSpan || int32_t{e.max2} - e.min2 < kMinSpan) {
         done(CalibrationVerdict::kNotAnEllipse);
       } else {
         stage_ = Stage::kMeans;
@@ -224,7 +230,7 @@ bool CalibrationSession::step() {
     case Stage::kMeans:  // a sector a step; the paper's conic after the last
       to_mean(index_);
       if (++index_ < kSectors) break;
-      if (method_ == CalibrationMethod::kEllipseFit) {
+      if (ellipse) {
         l.u.gram.clear();  // the sums' low parts and counts are spent
         stage_ = Stage::kGram;
       } else if (paper_conic()) {
@@ -249,8 +255,10 @@ bool CalibrationSession::step() {
       }
       break;
     }
-    case Stage::kConic:  // the calibration, and its gates
-      if (!conic::to_calibration(l.u.gram, frame(), method_ == CalibrationMethod::kEllipseFit, result_.fitted)) {
+    case Stage::kConic: {  // the calibration, and its gates
+      conic::Frame f;
+      frame(f);
+      if (!conic::to_calibration(l.u.gram, f, ellipse, result_.fitted)) {
         done(CalibrationVerdict::kNotAnEllipse);
       } else if (!sensor_calibration_plausible(result_.fitted)) {
         done(CalibrationVerdict::kImplausible);
@@ -258,22 +266,23 @@ bool CalibrationSession::step() {
         stage_ = Stage::kResidual;
       }
       break;
+    }
     case Stage::kResidual:
       result_.quality.residual_permille =
-          conic::misfit_permille(l.u.gram, l.high, method_ == CalibrationMethod::kEllipseFit);
+          conic::misfit_permille(l.u.gram, l.high, ellipse);
       result_.quality.residual_known = true;
       if (result_.quality.residual_permille > kMaxResidualPermille) {
         done(CalibrationVerdict::kPoorFit);
       } else if (deviation_.fixes() > 0) {
         result_.deviation_fitted = true;
-        deviation_.begin_finish(lent());
+        deviation_step(true);
         stage_ = Stage::kDeviation;
       } else {
         done(CalibrationVerdict::kOk);
       }
       break;
     case Stage::kDeviation:
-      if (deviation_.step(lent())) done(CalibrationVerdict::kOk);
+      if (deviation_step(false)) done(CalibrationVerdict::kOk);
       break;
   }
   return state_ != State::kFinishing;

@@ -135,12 +135,12 @@ class CalibrationSession {
   enum class State : uint8_t { kIdle, kCollecting, kFinishing };
   enum class Stage : uint8_t { kCheck, kMeans, kGram, kSolve, kConic, kResidual, kDeviation };
   bool step();  // with the record a deviation step reads loaded
-  conic::Frame frame() const;
+  void frame(conic::Frame& f) const;
   void to_mean(uint8_t k);
   bool takes(uint16_t bearing_tenths, int16_t& turn) const;
   bool paper_conic();
   void done(CalibrationVerdict v);
-  DeviationSwing::Lent lent();  // what the deviation fit's steps are lent
+  bool deviation_step(bool first);  // the deviation fit begun (first), or a step of it
 
   State state_ = State::kIdle;
   uint16_t n_ = 0;
