@@ -221,11 +221,19 @@ void DeviationSwing::fill_missing(const Lent& l) {
 bool DeviationSwing::step(const Lent& l) {
   Finish& f = *l.f;
   int16_t* c = l.result->fit_cdeg;
+  // A sector a step: its record (stage 0), its reduction (1) or a pass (3
+  // to 6); after the last, what the stage ends with.
+  if (stage_ == 0) {
+    if (storage_fault_) return finish_with(l, DeviationStatus::kStorage);
+    add_current(l, index_, slot_);
+  } else if (stage_ == 1) {
+    reduce_sector(l, index_, slot_);
+  } else {
+    pass_sector(l, index_);
+  }
+  if (++index_ < kSectors) return false;
   switch (stage_) {
-    case 0:  // coverage, and the current: a record a step
-      if (storage_fault_) return finish_with(l, DeviationStatus::kStorage);
-      add_current(l, index_, slot_);
-      if (++index_ < kSectors) return false;
+    case 0:  // coverage, and the current
       if (fixes_ < kSectors) return finish_with(l, DeviationStatus::kNoFix);
       if (f.covered < kMinSectors) return finish_with(l, DeviationStatus::kTurn);
       // Each sector's mean is within kMaxSpeedCmS, and so their mean.
@@ -234,15 +242,11 @@ bool DeviationSwing::step(const Lent& l) {
       stage_ = 1;
       index_ = 0;
       return false;
-    case 1:  // one sector a step: heading, course through water, delta
-      reduce_sector(l, index_, slot_);
-      if (++index_ < kSectors) return false;
+    case 1:  // heading, course through water, delta: the speed, and A
       if (!check_speed(l)) return true;
       c[0] = static_cast<int16_t>(div_round(f.delta_sum, f.covered));  // the mean: A, or pass 1's model
       break;
-    default: {  // a pass: a sector a step
-      pass_sector(l, index_);
-      if (++index_ < kSectors) return false;
+    default: {  // a pass
       if (stage_ <= 4) {  // B..E = 2/18 sum r phi_j, phi in Q12
         for (uint8_t j = 1; j < 5; ++j) c[j] = static_cast<int16_t>(clamp32(div_round(f.harmonic[j], int32_t{9} << 12), -32768, 32767));
       }
