@@ -15,7 +15,8 @@ constexpr uint16_t kNoBearing = 0xFFFF;  // a swing's last bearing before its fi
 // Spans under 16 counts are noise, not a field.
 constexpr int32_t kMinSpan = 16;
 
-uint8_t sector_of(uint16_t bearing_tenths) {
+// Out of line: add and sectors_covered_with take it.
+COMPASS_NOINLINE uint8_t sector_of(uint16_t bearing_tenths) {
   return static_cast<uint8_t>(bearing_tenths < 3600u ? bearing_tenths / 200u : 0u);
 }
 
@@ -55,7 +56,8 @@ void CalibrationSession::start() {
   state_ = State::kCollecting;
 }
 
-uint8_t CalibrationSession::sectors_covered() const {
+// Out of line: begin_finish and sectors_covered_with count too.
+COMPASS_NOINLINE uint8_t CalibrationSession::sectors_covered() const {
   uint8_t covered = 0;
   for (uint8_t s = 0; s < kSectors; ++s) covered = static_cast<uint8_t>(covered + (shared_.level.u.collect.n[s] != 0));
   return covered;
