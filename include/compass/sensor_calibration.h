@@ -44,11 +44,12 @@ constexpr bool sensor_calibration_plausible(const SensorCalibration& c) {
   }
   // By the smaller and the larger gain: both within range and within 4x
   // of each other, the skew term under half of either (compared without
-  // its magnitude, which INT32_MIN has not).
+  // its magnitude, which INT32_MIN has not). lo >= kMinGainQ16 > 0 is
+  // tested first, so hi >= lo > 0 there and the shifts are the divisions.
   const int32_t lo = c.g11_q16 < c.g22_q16 ? c.g11_q16 : c.g22_q16;
   const int32_t hi = c.g11_q16 < c.g22_q16 ? c.g22_q16 : c.g11_q16;
   return c.field == kCalibratedField && abs32(c.offset1) <= kMaxOffset && abs32(c.offset2) <= kMaxOffset &&
-         lo >= kMinGainQ16 && hi <= kMaxGainQ16 && hi / 4 <= lo && c.g21_q16 <= lo / 2 && c.g21_q16 >= -(lo / 2);
+         lo >= kMinGainQ16 && hi <= kMaxGainQ16 && (hi >> 2) <= lo && c.g21_q16 <= (lo >> 1) && c.g21_q16 >= -(lo >> 1);
 }
 
 struct Vec2 {
