@@ -57,7 +57,8 @@ TEST(RoundShift, AgreesWithAddingTheHalfFirst) {
   }
   for (uint8_t k = 1; k < 63; ++k) {
     const int64_t half = int64_t{1} << (k - 1);
-    std::vector<int64_t> vs = {0, 1, -1, half, -half, half - 1, -half - 1, half | 1, -(half | 1), INT64_MIN, INT64_MAX - half};
+    std::vector<int64_t> vs = {0,           1,  -1, half, -half, half - 1, -half - 1, half | 1, -(half | 1),
+                               INT64_MIN, INT64_MAX - half};
     for (int i = 0; i < 20000; ++i) {
       vs.push_back(floor_shift64(static_cast<int64_t>(rng() >> 1) * ((i & 1) ? 1 : -1), static_cast<uint8_t>(i % 63)));
     }
