@@ -248,8 +248,8 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     raw_cycle(in, pend_fresh, speed);
     // A calibration swing takes a level sample every kCalibrationEvery
     // cycles (5 Hz at 50 Hz), and keeps the protection window open.
+    if (calibration_.active() || calibration_.finishing()) protection_.restart(now);
     if (calibration_.active()) {
-      protection_.restart(now);
       if (front_ok && ++cycles_to_calibration_sample_ >= kCalibrationEvery) {
         cycles_to_calibration_sample_ = 0;
         sample_due_ = true;
@@ -258,8 +258,6 @@ class Firmware : private FirmwareSettings, private FirmwareState {
         progress_.seeded = true;
         progress_.bearing_tenths = front.bearing_tenths;
       }
-    } else if (calibration_.finishing()) {
-      protection_.restart(now);
     }
     const ChainOutput& out = chain_.step(in);
     if (calibration_.active() && out.tilt_valid) {
