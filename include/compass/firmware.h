@@ -417,6 +417,10 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     }
   }
 
+  // acc += c s. Out of line: the sum stays in memory, not in registers
+  // spilled around each call.
+  COMPASS_NOINLINE static void add_product(int64_t& acc, int32_t c, int32_t s) { acc += mul_wide(c, s); }
+
   // A, the constant, becomes the alignment; B..E the card, evaluated every
   // 10 deg of the aligned heading.
   void apply_deviation(const DeviationResult& d) {
@@ -433,7 +437,8 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       const int16_t* c = &d.fit_cdeg[1];
       for (int32_t angle = int32_t{i} * 10000; c != &d.fit_cdeg[5]; angle += angle, c += 2) {
         const SinCos h = sin_cos_q30(angle);
-        cdeg += mul_wide(c[0], h.sin_q30) + mul_wide(c[1], h.cos_q30);
+        add_product(cdeg, c[0], h.sin_q30);
+        add_product(cdeg, c[1], h.cos_q30);
       }
       settings_.deviation_tenths[i] = static_cast<int16_t>(clamp32(
           quotient(static_cast<int32_t>(round_shift64(cdeg, 30)), 10), -kMaxDeviationTenths, kMaxDeviationTenths));
