@@ -119,39 +119,37 @@ class Uart1 {
   // kLineTooLong once for a line longer than `capacity`, which is dropped
   // whole. Nothing is copied until the line is complete.
   static uint8_t read_line(char* buffer, uint8_t capacity, uint32_t& start_ms) {
+    // One pass over what has arrived: outside a line (n == 0) each byte is
+    // noise, or the rest of an overlong line (dropping), and is consumed;
+    // within one, n counts it from its '$' at `tail`.
     uint8_t tail = s_.rx_tail.load();
     const uint8_t head = s_.rx_head.load();
-    if (s_.dropping) {  // the rest of an overlong line, up to its end or a new '$'
-      while (tail != head && !is_start(s_.rx_ring[tail & kMask].load())) {
-        const uint8_t c = s_.rx_ring[tail++ & kMask].load();
-        if (c == '\r' || c == '\n') {
+    uint8_t n = 0;
+    for (uint8_t i = tail; i != head; ++i) {
+      const uint8_t c = s_.rx_ring[i & kMask].load();
+      if (is_start(c)) {
+        s_.rx_tail.store(i);
+        if (s_.dropping) {  // an overlong line cut short by a new one: reported all the same
           s_.dropping = false;
-          s_.rx_tail.store(tail);
           return kTooLong();
         }
-      }
-      s_.rx_tail.store(tail);
-      if (tail == head) return 0;
-      s_.dropping = false;
-      return kTooLong();  // cut short by a new line: reported all the same
-    }
-    while (tail != head && !is_start(s_.rx_ring[tail & kMask].load())) {
-      ++tail;
-      count(s_.counters.rx_noise);
-    }
-    s_.rx_tail.store(tail);
-    if (tail == head) return 0;
-    uint8_t n = 1;  // the '$'
-    for (uint8_t i = static_cast<uint8_t>(tail + 1u); i != head; ++i) {
-      const uint8_t c = s_.rx_ring[i & kMask].load();
-      if (is_start(c)) {  // a new line begins: what came before it is noise
-        count(s_.counters.rx_noise);
+        if (n != 0) count(s_.counters.rx_noise);  // a new line begins: what came before it is noise
         tail = i;
-        s_.rx_tail.store(tail);
         n = 1;
         continue;
       }
-      if (c == '\r' || c == '\n') {
+      const bool end = c == '\r' || c == '\n';
+      if (n == 0) {
+        if (!s_.dropping) {
+          count(s_.counters.rx_noise);
+        } else if (end) {  // the overlong line's end
+          s_.dropping = false;
+          s_.rx_tail.store(static_cast<uint8_t>(i + 1u));
+          return kTooLong();
+        }
+        continue;
+      }
+      if (end) {
         s_.rx_tail.store(static_cast<uint8_t>(i + 1u));
         start_ms = stamp_for(tail, n);
         if (n > capacity) {
@@ -172,6 +170,7 @@ class Uart1 {
         return 0;
       }
     }
+    if (n == 0) s_.rx_tail.store(head);  // noise, or an overlong line's middle: consumed
     return 0;
   }
 
