@@ -241,11 +241,12 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       if (sample_due_) take_sample();  // no background pass came between: none is lost
       last_front_ = front;
     }
+    // A speed not valid is 0 cm/s (ShipSpeed::at): the chain's "not known".
     const ShipSpeed::Value speed = speed_.in_use(now, settings_);
     const ChainInput in{now,           front_ok,      front.bearing_tenths, front.sensor1,
                         front.sensor2, pend_ok,       pend.x_sum,           pend.y_sum,
-                        speed.valid ? speed.cm_s : uint16_t{0}};
-    raw_cycle(in, pend_fresh, speed);
+                        speed.cm_s};
+    raw_cycle(in, pend_fresh, speed.valid);
     // A calibration swing takes a level sample every kCalibrationEvery
     // cycles (5 Hz at 50 Hz), and keeps the protection window open.
     if (calibration_.active() || calibration_.finishing()) protection_.restart(now);
@@ -274,16 +275,17 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // RAW, when due: what this cycle consumes, before it is consumed (a
   // recording's replay gives the chain the same). A change of its period
   // takes effect within the old one.
-  COMPASS_NOINLINE void raw_cycle(const ChainInput& in, bool pend_fresh, const ShipSpeed::Value& speed) {
+  // The speed in use is in.speed_cm_s (0 when none is).
+  COMPASS_NOINLINE void raw_cycle(const ChainInput& in, bool pend_fresh, bool speed_valid) {
     if (settings_.sentence_period_ms[kRawPeriod] == 0 || raw_countdown_-- != 0) return;
     raw_countdown_ = static_cast<uint16_t>(settings_.sentence_period_ms[kRawPeriod] / settings_.control_period_ms - 1u);
     const Variation::Value v = variation_.in_use(in.t_ms, settings_);
     const uint16_t words[8] = {counters_.cycles, in.bearing_tenths, static_cast<uint16_t>(in.sensor1),
                                static_cast<uint16_t>(in.sensor2), in.pot_x_q4, in.pot_y_q4,
-                               ShipSpeed::cm_s_to_knots_x100(speed.cm_s), static_cast<uint16_t>(v.tenths)};
+                               ShipSpeed::cm_s_to_knots_x100(in.speed_cm_s), static_cast<uint16_t>(v.tenths)};
     nmea::SentenceBuilder b;
     build_raw(b, words, static_cast<uint8_t>((in.frontend_ok ? 0 : kRawNoFrontend) | (pend_fresh ? 0 : kRawNoPendulum) |
-                                             (speed.valid ? 0 : kRawNoSpeed) | (v.valid ? 0 : kRawNoVariation)));
+                                             (speed_valid ? 0 : kRawNoSpeed) | (v.valid ? 0 : kRawNoVariation)));
     queue(b);
   }
 
@@ -457,7 +459,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // and the save's steps, so that it takes no pass from them.
   COMPASS_NOINLINE void accuracy_step(uint32_t now) {
     const ShipSpeed::Value v = speed_.in_use(now, settings_);
-    chain_.accuracy_second(v.valid ? v.cm_s : uint16_t{0});
+    chain_.accuracy_second(v.cm_s);  // 0 when none is valid (ShipSpeed::at)
   }
 
   COMPASS_NOINLINE void save_step() {
@@ -515,10 +517,12 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     }
     const AlertCommand& c = r.alert;
     if (r.alert_command == 0) return;
-    bool refused = c.target == kAcnNotOurs;
+    const uint8_t target = c.target;
+    bool refused = target == kAcnNotOurs;
     for (uint8_t i = 0; i < kAlarmCount; ++i) {
-      if ((c.target == i || c.target == kAcnEveryAlert) && !alarms_.command(static_cast<Alarm>(i), r.alert_command, now)) {
-        refused = refused || c.target == i;
+      const bool named = target == i;
+      if ((named || target == kAcnEveryAlert) && !alarms_.command(static_cast<Alarm>(i), r.alert_command, now) && named) {
+        refused = true;
       }
     }
     if (!refused) return;
