@@ -71,8 +71,9 @@ class Uart1 {
     s_.rx_head.store(0);
     s_.rx_tail.store(0);
     s_.counters.clear();
-    write_field<Bus>(sfr::IPC2, bit::IPC2_U1TXIP, 3, kPriority);
-    write_field<Bus>(sfr::IPC2, bit::IPC2_U1RXIP, 3, kPriority);
+    // Both priorities in one read-modify-write of IPC2.
+    Bus::write(sfr::IPC2, static_cast<uint16_t>((Bus::read(sfr::IPC2) & ~(field(7, bit::IPC2_U1TXIP) | field(7, bit::IPC2_U1RXIP))) |
+                                                field(kPriority, bit::IPC2_U1TXIP) | field(kPriority, bit::IPC2_U1RXIP)));
     // 8 data bits, no parity, 1 stop bit; alternate pins.
     Bus::write(sfr::U1MODE, static_cast<uint16_t>(mask(bit::UARTEN) | mask(bit::ALTIO)));
     // UTXISEL = 0: interrupt as each character leaves the FIFO.
