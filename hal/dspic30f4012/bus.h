@@ -35,7 +35,9 @@ namespace dspic {
 // for each register access, so a budget means the same time on both.
 constexpr uint16_t kPollCycles = 8;
 
-// Polls that make up `us` microseconds of waiting.
+// Polls that make up `us` microseconds of waiting. wait_level_ms and
+// delay_polls count them in 16 bits (inline, a 32-bit count is a longer
+// loop at each use): each such count is asserted to fit where it is made.
 constexpr uint32_t polls_for_us(uint32_t us, uint32_t fcy) {
   return (fcy / 1000000u * us + kPollCycles - 1u) / kPollCycles;
 }
@@ -75,9 +77,9 @@ inline bool wait_set(Flag<A, B>, uint32_t polls) {
 // passed since the wait began (over_ms to over_ms + 1 ms). `poll_cap`
 // ends it should the tick have stopped.
 template <class Bus, class Clock, uint16_t A, uint8_t B>
-inline bool wait_level_ms(Flag<A, B>, bool level, uint16_t over_ms, uint32_t poll_cap) {
+inline bool wait_level_ms(Flag<A, B>, bool level, uint16_t over_ms, uint16_t poll_cap) {
   const uint16_t start = Clock::now_ms_low();
-  for (uint32_t i = 0; i < poll_cap; ++i) {
+  for (uint16_t i = 0; i < poll_cap; ++i) {
     if (is_set<Bus>(Flag<A, B>{}) == level) return true;
     if (static_cast<uint16_t>(Clock::now_ms_low() - start) > over_ms) break;
   }
@@ -96,8 +98,8 @@ inline void write_field(uint16_t address, uint8_t position, uint8_t width,
 // A busy delay made of register reads, so that the host model sees time
 // pass as the target would.
 template <class Bus>
-inline void delay_polls(uint32_t polls) {
-  for (uint32_t i = 0; i < polls; ++i) (void)Bus::read(sfr::PORTF);
+inline void delay_polls(uint16_t polls) {
+  for (uint16_t i = 0; i < polls; ++i) (void)Bus::read(sfr::PORTF);
 }
 
 }  // namespace dspic

@@ -25,7 +25,8 @@ class DataEeprom {
   static constexpr uint16_t kWords = kEepromWords;
   static constexpr uint32_t kOperationBudgetMs = 4;
   // The backstop: eight times the budget at the nominal poll's speed.
-  static constexpr uint32_t kOperationPollCap = 8u * polls_for_us(1000u * kOperationBudgetMs, kFcy);
+  static_assert(8u * polls_for_us(1000u * kOperationBudgetMs, kFcy) <= 0xFFFFu, "a wait's polls in 16 bits");
+  static constexpr uint16_t kOperationPollCap = static_cast<uint16_t>(8u * polls_for_us(1000u * kOperationBudgetMs, kFcy));
 
   // Out of line: the settings' store reads at eight places.
   DSPIC_NOINLINE static uint16_t read(uint16_t word_index) {

@@ -28,7 +28,8 @@ class I2cMaster {
  public:
   // A byte is 9 bit times, 90 us at 100 kHz; the module may stretch it.
   static constexpr uint32_t kEventBudgetUs = 2000;
-  static constexpr uint32_t kEventPolls = polls_for_us(kEventBudgetUs, kFcy);
+  static_assert(polls_for_us(kEventBudgetUs, kFcy) <= 0xFFFFu, "a wait's polls in 16 bits");
+  static constexpr uint16_t kEventPolls = static_cast<uint16_t>(polls_for_us(kEventBudgetUs, kFcy));
   static constexpr uint8_t kRecoveryClocks = 9;
   static constexpr uint16_t kSclWaitMs = 2;
   static constexpr uint16_t kStuckRetryMs = 1000;
@@ -188,7 +189,8 @@ class I2cMaster {
   template <class Pin>
   static void release(Pin pin) { set<Bus>(pin); }
   // Out of line: recovery waits a half bit five times.
-  DSPIC_NOINLINE static void half_bit() { delay_polls<Bus>(polls_for_us(5, kFcy)); }
+  static_assert(polls_for_us(5, kFcy) <= 0xFFFFu, "a delay's polls in 16 bits");
+  DSPIC_NOINLINE static void half_bit() { delay_polls<Bus>(static_cast<uint16_t>(polls_for_us(5, kFcy))); }
 
   // One static (a record of the start-up's clearing, not three).
   struct State {
