@@ -251,7 +251,7 @@ class Uart1 {
     s_.rx_ring[head & kMask].store(c);
     if (is_start(c)) {  // date the line: the newest kStamps starts are kept
       const uint8_t in = s_.stamp_in.load();
-      s_.stamp_lo[in % kStamps].store(static_cast<uint16_t>(Clock::now_ms()));
+      s_.stamp_lo[in % kStamps].store(Clock::now_ms_low());  // the low half is all a stamp keeps
       s_.stamp_index[in % kStamps].store(head);
       s_.stamp_in.store(static_cast<uint8_t>(in + 1u));
     }
