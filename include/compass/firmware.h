@@ -211,10 +211,8 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   const port::I2cError& last_frontend_error() const { return last_error_; }
 
  private:
-  int16_t variation_in_use(uint32_t now) const {
-    const Variation::Value v = variation_.in_use(now, settings_);
-    return v.valid ? v.tenths : int16_t{0};
-  }
+  // 0 when none is valid (Variation::at gives 0 tenths then).
+  int16_t variation_in_use(uint32_t now) const { return variation_.in_use(now, settings_).tenths; }
 
   // A control cycle: the readings and the chain, then the sentences, each
   // in a frame of its own so that the chain's deep stack and the sentence
@@ -284,8 +282,13 @@ class Firmware : private FirmwareSettings, private FirmwareState {
                                static_cast<uint16_t>(in.sensor2), in.pot_x_q4, in.pot_y_q4,
                                ShipSpeed::cm_s_to_knots_x100(in.speed_cm_s), static_cast<uint16_t>(v.tenths)};
     nmea::SentenceBuilder b;
-    build_raw(b, words, static_cast<uint8_t>((in.frontend_ok ? 0 : kRawNoFrontend) | (pend_fresh ? 0 : kRawNoPendulum) |
-                                             (speed_valid ? 0 : kRawNoSpeed) | (v.valid ? 0 : kRawNoVariation)));
+    // Each input's flag where it is present (a bool is 0 or 1), then the
+    // complement: the flags of those missing.
+    const uint8_t present =
+        static_cast<uint8_t>(in.frontend_ok * kRawNoFrontend | pend_fresh * kRawNoPendulum | speed_valid * kRawNoSpeed |
+                             v.valid * kRawNoVariation);
+    constexpr uint8_t kAll = kRawNoFrontend | kRawNoPendulum | kRawNoSpeed | kRawNoVariation;
+    build_raw(b, words, static_cast<uint8_t>(present ^ kAll));
     queue(b);
   }
 
