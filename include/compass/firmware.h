@@ -263,7 +263,9 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       const int32_t p = out.pitch_cdeg < 0 ? -out.pitch_cdeg : out.pitch_cdeg;
       const int32_t r = out.roll_cdeg < 0 ? -out.roll_cdeg : out.roll_cdeg;
       const int32_t t = p > r ? p : r;
-      if (t > progress_.tilt_max_cdeg) progress_.tilt_max_cdeg = static_cast<uint16_t>(t > 0xFFFF ? 0xFFFF : t);
+      // Capped first, then kept if larger: the same maximum, compared in 16 bits.
+      const uint16_t capped = static_cast<uint16_t>(t > 0xFFFF ? 0xFFFF : t);
+      if (capped > progress_.tilt_max_cdeg) progress_.tilt_max_cdeg = capped;
     }
     monitor_.update(alarms_, settings_, front_ok, pend_fresh, pend.x_sum, pend.y_sum, out, now,
                     settings_defaulted_, chain_.accuracy_caution());
