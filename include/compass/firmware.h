@@ -369,7 +369,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // A second at 50 Hz: a line that waits no longer than the usual
   // burst leaves the sentences' timing alone.
   static constexpr uint8_t kHoldAfterCycles = 50;
-  COMPASS_NOINLINE void report_progress(nmea::SentenceBuilder& b) {
+  void report_progress(nmea::SentenceBuilder& b) {
     const int32_t turned = diff_cdeg(int32_t{last_front_.bearing_tenths} * 10, int32_t{progress_.bearing_tenths} * 10);
     const int32_t rate_tenths = div_round(turned, 50);  // cdeg in 5 s to tenths of a deg/s
     const int32_t speed = rate_tenths < 0 ? -rate_tenths : rate_tenths;
@@ -382,7 +382,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     progress_ = Progress{true, 0, last_front_.bearing_tenths, 0};
   }
 
-  COMPASS_NOINLINE void announce_reset(nmea::SentenceBuilder& b) {
+  void announce_reset(nmea::SentenceBuilder& b) {
     // RESET WDT, or RESET TRAP and the trap's kind.
     const port::ResetCause c = reset_cause_;
     const bool trap = port::is_trap(c);
@@ -452,7 +452,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     }
   }
 
-  COMPASS_NOINLINE void deviation_reply(nmea::SentenceBuilder& r, const DeviationResult& d) {
+  void deviation_reply(nmea::SentenceBuilder& r, const DeviationResult& d) {
     r.start(word::kPkmzr, word::kPkmzr + 2);
     r.text_field(word::kDev);
     r.text_field(deviation_status_name(d.status));
@@ -467,7 +467,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     chain_.accuracy_second(v.cm_s);  // 0 when none is valid (ShipSpeed::at)
   }
 
-  COMPASS_NOINLINE void save_step() {
+  void save_step() {
     if (!Store::step(store_)) return;
     if (!store_.failed) settings_defaulted_ = false;
     answer(word::kSave, store_.failed ? word::kStorage : nullptr);
