@@ -299,7 +299,11 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     outputs_.begin_cycle(out, settings_, variation_.in_use(now, settings_));
     // A line kept waiting kHoldAfterCycles for the transmitter's room: the
     // cycles carry HDG alone until it is read (background).
-    reply_wait_cycles_ = reply_waiting_ ? static_cast<uint8_t>(reply_wait_cycles_ + (reply_wait_cycles_ < 0xFF)) : 0;
+    if (!reply_waiting_) {
+      reply_wait_cycles_ = 0;
+    } else if (reply_wait_cycles_ != 0xFF) {
+      ++reply_wait_cycles_;
+    }
     if (reply_wait_cycles_ > kHoldAfterCycles) outputs_.hold_slot();
     // The builder lives on the stack, only while the cycle runs.
     nmea::SentenceBuilder builder;
