@@ -211,10 +211,8 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   const port::I2cError& last_frontend_error() const { return last_error_; }
 
  private:
-  int16_t variation_in_use(uint32_t now) const {
-    const Variation::Value v = variation_.in_use(now, settings_);
-    return v.valid ? v.tenths : int16_t{0};
-  }
+  // 0 when none is valid (Variation::at gives 0 tenths then).
+  int16_t variation_in_use(uint32_t now) const { return variation_.in_use(now, settings_).tenths; }
 
   // A control cycle: the readings and the chain, then the sentences, each
   // in a frame of its own so that the chain's deep stack and the sentence
@@ -241,15 +239,16 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       if (sample_due_) take_sample();  // no background pass came between: none is lost
       last_front_ = front;
     }
+    // A speed not valid is 0 cm/s (ShipSpeed::at): the chain's "not known".
     const ShipSpeed::Value speed = speed_.in_use(now, settings_);
     const ChainInput in{now,           front_ok,      front.bearing_tenths, front.sensor1,
                         front.sensor2, pend_ok,       pend.x_sum,           pend.y_sum,
-                        speed.valid ? speed.cm_s : uint16_t{0}};
-    raw_cycle(in, pend_fresh, speed);
+                        speed.cm_s};
+    raw_cycle(in, pend_fresh, speed.valid);
     // A calibration swing takes a level sample every kCalibrationEvery
     // cycles (5 Hz at 50 Hz), and keeps the protection window open.
+    if (calibration_.active() || calibration_.finishing()) protection_.restart(now);
     if (calibration_.active()) {
-      protection_.restart(now);
       if (front_ok && ++cycles_to_calibration_sample_ >= kCalibrationEvery) {
         cycles_to_calibration_sample_ = 0;
         sample_due_ = true;
@@ -258,15 +257,15 @@ class Firmware : private FirmwareSettings, private FirmwareState {
         progress_.seeded = true;
         progress_.bearing_tenths = front.bearing_tenths;
       }
-    } else if (calibration_.finishing()) {
-      protection_.restart(now);
     }
     const ChainOutput& out = chain_.step(in);
     if (calibration_.active() && out.tilt_valid) {
       const int32_t p = out.pitch_cdeg < 0 ? -out.pitch_cdeg : out.pitch_cdeg;
       const int32_t r = out.roll_cdeg < 0 ? -out.roll_cdeg : out.roll_cdeg;
       const int32_t t = p > r ? p : r;
-      if (t > progress_.tilt_max_cdeg) progress_.tilt_max_cdeg = static_cast<uint16_t>(t > 0xFFFF ? 0xFFFF : t);
+      // Capped first, then kept if larger: the same maximum, compared in 16 bits.
+      const uint16_t capped = static_cast<uint16_t>(t > 0xFFFF ? 0xFFFF : t);
+      if (capped > progress_.tilt_max_cdeg) progress_.tilt_max_cdeg = capped;
     }
     monitor_.update(alarms_, settings_, front_ok, pend_fresh, pend.x_sum, pend.y_sum, out, now,
                     settings_defaulted_, chain_.accuracy_caution());
@@ -276,16 +275,22 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // RAW, when due: what this cycle consumes, before it is consumed (a
   // recording's replay gives the chain the same). A change of its period
   // takes effect within the old one.
-  COMPASS_NOINLINE void raw_cycle(const ChainInput& in, bool pend_fresh, const ShipSpeed::Value& speed) {
+  // The speed in use is in.speed_cm_s (0 when none is).
+  COMPASS_NOINLINE void raw_cycle(const ChainInput& in, bool pend_fresh, bool speed_valid) {
     if (settings_.sentence_period_ms[kRawPeriod] == 0 || raw_countdown_-- != 0) return;
     raw_countdown_ = static_cast<uint16_t>(settings_.sentence_period_ms[kRawPeriod] / settings_.control_period_ms - 1u);
     const Variation::Value v = variation_.in_use(in.t_ms, settings_);
     const uint16_t words[8] = {counters_.cycles, in.bearing_tenths, static_cast<uint16_t>(in.sensor1),
                                static_cast<uint16_t>(in.sensor2), in.pot_x_q4, in.pot_y_q4,
-                               ShipSpeed::cm_s_to_knots_x100(speed.cm_s), static_cast<uint16_t>(v.tenths)};
+                               ShipSpeed::cm_s_to_knots_x100(in.speed_cm_s), static_cast<uint16_t>(v.tenths)};
     nmea::SentenceBuilder b;
-    build_raw(b, words, static_cast<uint8_t>((in.frontend_ok ? 0 : kRawNoFrontend) | (pend_fresh ? 0 : kRawNoPendulum) |
-                                             (speed.valid ? 0 : kRawNoSpeed) | (v.valid ? 0 : kRawNoVariation)));
+    // Each input's flag where it is present (a bool is 0 or 1), then the
+    // complement: the flags of those missing.
+    const uint8_t present =
+        static_cast<uint8_t>(in.frontend_ok * kRawNoFrontend | pend_fresh * kRawNoPendulum | speed_valid * kRawNoSpeed |
+                             v.valid * kRawNoVariation);
+    constexpr uint8_t kAll = kRawNoFrontend | kRawNoPendulum | kRawNoSpeed | kRawNoVariation;
+    build_raw(b, words, static_cast<uint8_t>(present ^ kAll));
     queue(b);
   }
 
@@ -294,7 +299,11 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     outputs_.begin_cycle(out, settings_, variation_.in_use(now, settings_));
     // A line kept waiting kHoldAfterCycles for the transmitter's room: the
     // cycles carry HDG alone until it is read (background).
-    reply_wait_cycles_ = reply_waiting_ ? static_cast<uint8_t>(reply_wait_cycles_ + (reply_wait_cycles_ < 0xFF)) : 0;
+    if (!reply_waiting_) {
+      reply_wait_cycles_ = 0;
+    } else if (reply_wait_cycles_ != 0xFF) {
+      ++reply_wait_cycles_;
+    }
     if (reply_wait_cycles_ > kHoldAfterCycles) outputs_.hold_slot();
     // The builder lives on the stack, only while the cycle runs.
     nmea::SentenceBuilder builder;
@@ -364,7 +373,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // A second at 50 Hz: a line that waits no longer than the usual
   // burst leaves the sentences' timing alone.
   static constexpr uint8_t kHoldAfterCycles = 50;
-  COMPASS_NOINLINE void report_progress(nmea::SentenceBuilder& b) {
+  void report_progress(nmea::SentenceBuilder& b) {
     const int32_t turned = diff_cdeg(int32_t{last_front_.bearing_tenths} * 10, int32_t{progress_.bearing_tenths} * 10);
     const int32_t rate_tenths = div_round(turned, 50);  // cdeg in 5 s to tenths of a deg/s
     const int32_t speed = rate_tenths < 0 ? -rate_tenths : rate_tenths;
@@ -377,7 +386,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     progress_ = Progress{true, 0, last_front_.bearing_tenths, 0};
   }
 
-  COMPASS_NOINLINE void announce_reset(nmea::SentenceBuilder& b) {
+  void announce_reset(nmea::SentenceBuilder& b) {
     // RESET WDT, or RESET TRAP and the trap's kind.
     const port::ResetCause c = reset_cause_;
     const bool trap = port::is_trap(c);
@@ -419,6 +428,10 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     }
   }
 
+  // acc += c s. Out of line: the sum stays in memory, not in registers
+  // spilled around each call.
+  COMPASS_NOINLINE static void add_product(int64_t& acc, int32_t c, int32_t s) { acc += mul_wide(c, s); }
+
   // A, the constant, becomes the alignment; B..E the card, evaluated every
   // 10 deg of the aligned heading.
   void apply_deviation(const DeviationResult& d) {
@@ -435,14 +448,15 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       const int16_t* c = &d.fit_cdeg[1];
       for (int32_t angle = int32_t{i} * 10000; c != &d.fit_cdeg[5]; angle += angle, c += 2) {
         const SinCos h = sin_cos_q30(angle);
-        cdeg += mul_wide(c[0], h.sin_q30) + mul_wide(c[1], h.cos_q30);
+        add_product(cdeg, c[0], h.sin_q30);
+        add_product(cdeg, c[1], h.cos_q30);
       }
       settings_.deviation_tenths[i] = static_cast<int16_t>(clamp32(
           quotient(static_cast<int32_t>(round_shift64(cdeg, 30)), 10), -kMaxDeviationTenths, kMaxDeviationTenths));
     }
   }
 
-  COMPASS_NOINLINE void deviation_reply(nmea::SentenceBuilder& r, const DeviationResult& d) {
+  void deviation_reply(nmea::SentenceBuilder& r, const DeviationResult& d) {
     r.start(word::kPkmzr, word::kPkmzr + 2);
     r.text_field(word::kDev);
     r.text_field(deviation_status_name(d.status));
@@ -454,10 +468,10 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // and the save's steps, so that it takes no pass from them.
   COMPASS_NOINLINE void accuracy_step(uint32_t now) {
     const ShipSpeed::Value v = speed_.in_use(now, settings_);
-    chain_.accuracy_second(v.valid ? v.cm_s : uint16_t{0});
+    chain_.accuracy_second(v.cm_s);  // 0 when none is valid (ShipSpeed::at)
   }
 
-  COMPASS_NOINLINE void save_step() {
+  void save_step() {
     if (!Store::step(store_)) return;
     if (!store_.failed) settings_defaulted_ = false;
     answer(word::kSave, store_.failed ? word::kStorage : nullptr);
@@ -512,10 +526,12 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     }
     const AlertCommand& c = r.alert;
     if (r.alert_command == 0) return;
-    bool refused = c.target == kAcnNotOurs;
+    const uint8_t target = c.target;
+    bool refused = target == kAcnNotOurs;
     for (uint8_t i = 0; i < kAlarmCount; ++i) {
-      if ((c.target == i || c.target == kAcnEveryAlert) && !alarms_.command(static_cast<Alarm>(i), r.alert_command, now)) {
-        refused = refused || c.target == i;
+      const bool named = target == i;
+      if ((named || target == kAcnEveryAlert) && !alarms_.command(static_cast<Alarm>(i), r.alert_command, now) && named) {
+        refused = true;
       }
     }
     if (!refused) return;
