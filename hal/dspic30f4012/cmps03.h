@@ -25,11 +25,10 @@ constexpr uint8_t kReadLength = 6;  // registers 2..7
 
 template <class I2c>
 struct Cmps03 {
-  // Registers 2..7 in one transaction: bearing, sensor 1, sensor 2. Folded
-  // into its one caller (the control cycle's sense_and_compute): its frame
-  // then lies under the cycle's path through the chain, which stays below
-  // the firmware's deepest (input_line's; tools/bench/dspic_stack_estimate.py).
-  static compass::port::I2cError read(compass::port::FrontendReading& out) {
+  // Registers 2..7 in one transaction: bearing, sensor 1, sensor 2. Out of
+  // line, so that the transaction's frame is not under the control cycle's
+  // deepest path (the chain's), into which its one caller would fold it.
+  DSPIC_NOINLINE static compass::port::I2cError read(compass::port::FrontendReading& out) {
     uint8_t b[cmps03::kReadLength];
     const compass::port::I2cError e =
         I2c::read_registers(cmps03::kAddress, cmps03::kRegBearing, b, cmps03::kReadLength);
