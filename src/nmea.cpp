@@ -48,10 +48,13 @@ void SentenceBuilder::start(const char* talker, const char* formatter) {
 
 void SentenceBuilder::null_field() { put(','); }
 
+COMPASS_NOINLINE void SentenceBuilder::put_hex(uint16_t value, uint8_t digits) {
+  while (digits-- != 0) put(hex_digit(static_cast<uint8_t>((value >> (4u * digits)) & 0x0Fu)));
+}
+
 void SentenceBuilder::hex_or_null_field(bool known, uint16_t value, uint8_t digits) {
   put(',');
-  if (!known) return;
-  while (digits-- != 0) put(hex_digit(static_cast<uint8_t>((value >> (4u * digits)) & 0x0Fu)));
+  if (known) put_hex(value, digits);
 }
 
 void SentenceBuilder::fixed_or_null_field(bool known, int32_t value, uint8_t decimals) {
@@ -67,12 +70,9 @@ void SentenceBuilder::char_field(char c) {
   put(c);
 }
 
-void SentenceBuilder::digits_field(uint32_t value, uint8_t digits) {
-  put(',');
-  put_unsigned(value, digits);
-}
+void SentenceBuilder::digits_field(uint32_t value, uint8_t digits) { append_digits(',', value, digits); }
 
-void SentenceBuilder::append_digits(char separator, uint32_t value, uint8_t digits) {
+COMPASS_NOINLINE void SentenceBuilder::append_digits(char separator, uint32_t value, uint8_t digits) {
   put(separator);
   put_unsigned(value, digits);
 }
@@ -109,8 +109,7 @@ void SentenceBuilder::fixed_field(int32_t value, uint8_t decimals) {
 bool SentenceBuilder::finish() {
   const uint8_t sum = checksum(buf_ + 1, buf_ + len_);
   put('*');
-  put(hex_digit(static_cast<uint8_t>(sum >> 4)));
-  put(hex_digit(static_cast<uint8_t>(sum & 0x0Fu)));
+  put_hex(sum, 2);
   put('\r');
   put('\n');
   if (overflow_) len_ = 0;

@@ -49,6 +49,8 @@ class SentenceBuilder {
  private:
   void put(char c);
   void put_unsigned(uint32_t v, uint8_t min_digits);
+  // `digits` upper-case hex digits of value's low 4 x digits bits.
+  void put_hex(uint16_t value, uint8_t digits);
 
   char buf_[kMaxSentenceLength];
   uint8_t len_ = 0;
