@@ -49,9 +49,14 @@ Framing split(const char* line, uint8_t length, Sentence& out) {
   while (star < length && line[star] != '*') ++star;
   if (star == length) return Framing::kChecksumMissing;
   if (star + 3 != length) return Framing::kChecksumMalformed;
-  const int hi = hex_value(line[star + 1]), lo = hex_value(line[star + 2]);
-  if (hi < 0 || lo < 0) return Framing::kChecksumMalformed;
-  if (checksum(line + 1, line + star) != hi * 16 + lo) return Framing::kChecksumMismatch;
+  // Its two digits in one loop: hex_value's body once.
+  int sent = 0;
+  for (uint8_t k = 1; k <= 2; ++k) {
+    const int h = hex_value(line[star + k]);
+    if (h < 0) return Framing::kChecksumMalformed;
+    sent = sent * 16 + h;
+  }
+  if (checksum(line + 1, line + star) != sent) return Framing::kChecksumMismatch;
   uint8_t start = 1;
   for (uint8_t i = 1; i <= star; ++i) {
     if (i == star || line[i] == ',') {
