@@ -32,7 +32,7 @@ namespace word {
   X(kPot, "POT") X(kFilterHdg, "HDG") X(kVpot, "VPOT") X(kVhdg, "VHDG")                                 \
   X(kX, "X") X(kY, "Y") X(kZ, "Z") X(kFn, "FN") X(kZeta, "ZETA")                                        \
   /* The speed's sources (ShipSpeed::Source's order; VHW..VTG also formatters). */                      \
-  X(kNone, "NONE") X(kVhw, "VHW") X(kRmc, "RMC") X(kVtg, "VTG") X(kHand, "HAND") X(kAck, "ACK")         \
+  X(kNone, "NONE") X(kVhw, "VHW") X(kRmc, "RMC") X(kVtg, "VTG") X(kHand, "HAND")                        \
   /* The reset causes (port::ResetCause's order; a trap's kind from OTHER). */                          \
   X(kPor, "POR") X(kBor, "BOR") X(kIopuw, "IOPUW") X(kSwr, "SWR") X(kMclr, "MCLR")                      \
   X(kWdt, "WDT") X(kOther, "OTHER") X(kOsc, "OSC") X(kAddress, "ADDRESS") X(kStack, "STACK")            \
@@ -56,12 +56,12 @@ namespace word {
   X(kLocked, "LOCKED") X(kCalibrating, "CALIBRATING") X(kReadOnly, "READONLY")                          \
   X(kImplausible, "IMPLAUSIBLE") X(kBandwidth, "BANDWIDTH") X(kSlots, "SLOTS")                          \
   X(kNotStarted, "NOTSTARTED") X(kStorage, "STORAGE")                                                   \
-  /* The settings' names (the table's order; CAL's is the command's). */                                \
+  /* The settings' names (the table's order; CAL's is the command's, ACCURACY a tail). */      \
   X(kMode, "MODE") X(kPotRef, "POTREF") X(kPotGain, "POTGAIN") X(kFilter, "FILTER")                     \
   X(kDip, "DIP") X(kDev, "DEV") X(kAlign, "ALIGN") X(kVar, "VAR") X(kRmcLapse, "RMCLAPSE")              \
   X(kSent, "SENT") X(kBaud, "BAUD") X(kArm, "ARM") X(kPend, "PEND") X(kSpeed, "SPEED")                  \
   X(kSpeedLapse, "SPEEDLAPSE") X(kRotDamp, "ROTDAMP") X(kCalData, "CALDATA") X(kReset, "RESET")         \
-  X(kVersion, "VERSION") X(kAlarms, "ALARMS") X(kAccuracy, "ACCURACY") X(kAlerts, "ALERTS")          \
+  X(kVersion, "VERSION") X(kAlarms, "ALARMS") X(kAlerts, "ALERTS")                                   \
   X(kHbt, "HBT")
 
 enum class Id : uint8_t {
@@ -117,6 +117,8 @@ constexpr const char* tail(Id id, const char* text) {
 }
 constexpr const char* kCalibrated = tail(Id::kNotCalibrated, "CALIBRATED");
 constexpr const char* kTrap = tail(Id::kResetTrap, "TRAP");
+constexpr const char* kAck = tail(Id::kStack, "ACK");                  // the formatter
+constexpr const char* kAccuracy = tail(Id::kHdgAccuracy, "ACCURACY");  // the setting's name
 
 // The word `n` after `w` in the table (w itself for 0): the n-th of a run.
 const char* word_after(const char* w, uint8_t n);
