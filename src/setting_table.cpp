@@ -11,53 +11,54 @@ namespace {
 
 constexpr uint8_t off(size_t o) { return static_cast<uint8_t>(o); }
 static_assert(sizeof(Settings) < 256, "offsets fit a byte");
+static_assert(kGetOnly < (1u << 5), "the flags fit their 5 bits");
 
 // Refused while a swing runs: what its samples and its gates depend on
 // (MODE, DIP, POTREF, POTGAIN, FILTER); everything else is taken (issue 13).
 constexpr uint8_t kCal = kRefusedWhileCalibrating;
 constexpr uint8_t kInst = kInstallation;
 
-// name, selector, kind, first field, stride, width, signed, decimals, flags, lo, hi
+// name, selector, kind, first field, stride, width, signed, flags, decimals, lo, hi
 constexpr SettingRow kRows[] = {
-    {word::kMode, Selector::kNone, ValueKind::kMode, off(offsetof(Settings, mode)), 0, 1, false, 0, kCal, 0, 2},
+    {word::kMode, Selector::kNone, ValueKind::kMode, off(offsetof(Settings, mode)), 0, 1, false, kCal, 0, 0, 2},
     {word::kPotRef, Selector::kAxisXY, ValueKind::kInteger, off(offsetof(Settings, pitch.level_counts)),
-     sizeof(PotAxisCalibration), 2, false, 0, kCal | kInst, 0, 1023},
+     sizeof(PotAxisCalibration), 2, false, kCal | kInst, 0, 0, 1023},
     {word::kPotGain, Selector::kAxisXY, ValueKind::kInteger,
-     off(offsetof(Settings, pitch.gain_counts_per_deg_x10)), sizeof(PotAxisCalibration), 2, true, 0,
-     kCal | kInst, -kPotGainMax, kPotGainMax},
+     off(offsetof(Settings, pitch.gain_counts_per_deg_x10)), sizeof(PotAxisCalibration), 2, true, kCal | kInst,
+     0, -kPotGainMax, kPotGainMax},
     {word::kFilter, Selector::kFilter, ValueKind::kInteger, off(offsetof(Settings, pot_filter_shift)), 1, 1,
-     false, 0, kCal, 0, 8},
-    {word::kDip, Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, dip_cdeg)), 0, 2, true, 2,
-     kCal | kInst, -kMaxDipCdeg, kMaxDipCdeg},
+     false, kCal, 0, 0, 8},
+    {word::kDip, Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, dip_cdeg)), 0, 2, true, kCal | kInst,
+     2, -kMaxDipCdeg, kMaxDipCdeg},
     {word::kDev, Selector::kIndex36, ValueKind::kInteger, off(offsetof(Settings, deviation_tenths)), 2, 2, true,
-     1, kInst, -kMaxDeviationTenths, kMaxDeviationTenths},
-    {word::kAlign, Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, align_tenths)), 0, 2, true, 1,
-     kInst, -kMaxAlignTenths, kMaxAlignTenths},
+     kInst, 1, -kMaxDeviationTenths, kMaxDeviationTenths},
+    {word::kAlign, Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, align_tenths)), 0, 2, true, kInst,
+     1, -kMaxAlignTenths, kMaxAlignTenths},
     {word::kVar, Selector::kNone, ValueKind::kVariation, off(offsetof(Settings, manual_variation_tenths)), 0, 2,
-     true, 1, 0, -kMaxVariationTenths, kMaxVariationTenths},
+     true, 0, 1, -kMaxVariationTenths, kMaxVariationTenths},
     {word::kRmcLapse, Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, rmc_lapse_s)), 0, 2, false, 0,
      0, 1, 3600},
     {word::kSent, Selector::kSentence, ValueKind::kInteger, off(offsetof(Settings, sentence_period_ms)), 2, 2, false,
      0, 0, 0, 60000},
-    {word::kBaud, Selector::kNone, ValueKind::kBaud, off(offsetof(Settings, baud)), 0, 4, false, 0, kInst, 0, 0},
-    {word::kArm, Selector::kAxisXYZ, ValueKind::kInteger, off(offsetof(Settings, arm_dm)), 2, 2, true, 1, kInst,
+    {word::kBaud, Selector::kNone, ValueKind::kBaud, off(offsetof(Settings, baud)), 0, 4, false, kInst, 0, 4800, 38400},
+    {word::kArm, Selector::kAxisXYZ, ValueKind::kInteger, off(offsetof(Settings, arm_dm)), 2, 2, true, kInst, 1,
      -kMaxArmDm, kMaxArmDm},
-    {word::kPend, Selector::kPendulum, ValueKind::kInteger, off(offsetof(Settings, pend_fn_chz)), 2, 2, false, 2,
-     kInst, 0, kMaxPendFnChz},
-    {word::kSpeed, Selector::kNone, ValueKind::kSpeed, 0, 0, 0, false, 2, kRuntime, 0, ShipSpeed::kMaxKnotsX100},
+    {word::kPend, Selector::kPendulum, ValueKind::kInteger, off(offsetof(Settings, pend_fn_chz)), 2, 2, false, kInst,
+     2, 0, kMaxPendFnChz},
+    {word::kSpeed, Selector::kNone, ValueKind::kSpeed, 0, 0, 0, false, kRuntime, 2, 0, ShipSpeed::kMaxKnotsX100},
     {word::kSpeedLapse, Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, speed_lapse_s)), 0, 2, false,
      0, 0, 1, 60},
     {word::kRotDamp, Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, rot_damping_ds)), 0, 2, false,
-     1, 0, kMinRotDampingDs, kMaxRotDampingDs},
+     0, 1, kMinRotDampingDs, kMaxRotDampingDs},
     {word::kCalData, Selector::kNone, ValueKind::kCalData, off(offsetof(Settings, sensor)), 0,
-     sizeof(SensorCalibration), false, 0, kInst, 0, 0},
-    {word::kCal, Selector::kNone, ValueKind::kCalStatus, 0, 0, 0, false, 0, kGetOnly, 0, 0},
-    {word::kReset, Selector::kNone, ValueKind::kResetCause, 0, 0, 0, false, 0, kGetOnly, 0, 0},
-    {word::kVersion, Selector::kNone, ValueKind::kVersion, 0, 0, 0, false, 0, kGetOnly, 0, 0},
-    {word::kAlarms, Selector::kNone, ValueKind::kAlarms, 0, 0, 0, false, 0, kGetOnly, 0, 0},
-    {word::kAccuracy, Selector::kNone, ValueKind::kAccuracy, 0, 0, 0, false, 0, kGetOnly, 0, 0},
-    {word::kAlerts, Selector::kNone, ValueKind::kAlerts, off(offsetof(Settings, alerts)), 0, 1, false, 0, kInst, 0, 1},
-    {word::kHbt, Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, hbt_s)), 0, 1, false, 0, kInst, 1, 255},
+     sizeof(SensorCalibration), false, kInst, 0, 0, 0},
+    {word::kCal, Selector::kNone, ValueKind::kCalStatus, 0, 0, 0, false, kGetOnly, 0, 0, 0},
+    {word::kReset, Selector::kNone, ValueKind::kResetCause, 0, 0, 0, false, kGetOnly, 0, 0, 0},
+    {word::kVersion, Selector::kNone, ValueKind::kVersion, 0, 0, 0, false, kGetOnly, 0, 0, 0},
+    {word::kAlarms, Selector::kNone, ValueKind::kAlarms, 0, 0, 0, false, kGetOnly, 0, 0, 0},
+    {word::kAccuracy, Selector::kNone, ValueKind::kAccuracy, 0, 0, 0, false, kGetOnly, 0, 0, 0},
+    {word::kAlerts, Selector::kNone, ValueKind::kAlerts, off(offsetof(Settings, alerts)), 0, 1, false, kInst, 0, 0, 1},
+    {word::kHbt, Selector::kNone, ValueKind::kInteger, off(offsetof(Settings, hbt_s)), 0, 1, false, kInst, 0, 1, 255},
 };
 constexpr uint8_t kRowCount = sizeof kRows / sizeof kRows[0];
 
@@ -73,6 +74,20 @@ constexpr bool word_fields_aligned() {
 // (Where words need no alignment, as on the 8-bit AVR proxy, nothing to check.)
 static_assert(alignof(uint16_t) < 2 || (alignof(Settings) >= 2 && word_fields_aligned()),
               "a 2-byte setting at an odd offset: an address trap on the dsPIC");
+
+// SPEED (runtime state) and the GET-only rows change no byte of the
+// settings: their offset, stride and width are 0, so a SET's span
+// (field_span) is {0, 0}.
+constexpr bool no_bytes_of_their_own() {
+  for (uint8_t i = 0; i < kRowCount; ++i) {
+    const ValueKind k = kRows[i].kind;
+    const bool none = k == ValueKind::kSpeed || k == ValueKind::kCalStatus || k == ValueKind::kResetCause ||
+                      k == ValueKind::kVersion || k == ValueKind::kAlarms || k == ValueKind::kAccuracy;
+    if (none && (kRows[i].offset != 0 || kRows[i].stride != 0 || kRows[i].width != 0)) return false;
+  }
+  return true;
+}
+static_assert(no_bytes_of_their_own(), "a row that changes no settings byte spans none");
 
 // Each selector's first word, in Selector's order (none for kNone and
 // kIndex36): its words are a run of the table (words.h), X|Y|Z, POT|HDG|
@@ -159,21 +174,13 @@ void write_field(Settings& s, const SettingRow& row, uint8_t which, int32_t valu
 }
 
 FieldSpan field_span(const SettingRow& row, uint8_t which) {
-  switch (row.kind) {
-    case ValueKind::kVariation:  // the flag, then the value
-      return FieldSpan{off(offsetof(Settings, manual_variation_set)),
-                       off(offsetof(Settings, manual_variation_tenths) + sizeof(int16_t) -
-                           offsetof(Settings, manual_variation_set))};
-    case ValueKind::kSpeed:
-    case ValueKind::kCalStatus:
-    case ValueKind::kResetCause:
-    case ValueKind::kVersion:
-    case ValueKind::kAlarms:
-    case ValueKind::kAccuracy:
-      return FieldSpan{0, 0};
-    default:
-      return FieldSpan{static_cast<uint8_t>(row.offset + which * row.stride), row.width};
+  if (row.kind == ValueKind::kVariation) {  // the flag, then the value
+    return FieldSpan{off(offsetof(Settings, manual_variation_set)),
+                     off(offsetof(Settings, manual_variation_tenths) + sizeof(int16_t) -
+                         offsetof(Settings, manual_variation_set))};
   }
+  // SPEED's and the GET-only rows' are {0, 0} (no_bytes_of_their_own).
+  return FieldSpan{static_cast<uint8_t>(row.offset + which * row.stride), row.width};
 }
 static_assert(offsetof(Settings, manual_variation_set) < offsetof(Settings, manual_variation_tenths),
               "VAR's flag comes before its value");

@@ -55,11 +55,13 @@ struct SettingRow {
   uint8_t offset;   // of the first selected field in Settings
   uint8_t stride;   // bytes from one selected field to the next
   uint8_t width;    // kInteger: 1 or 2 bytes
-  bool is_signed;
-  uint8_t decimals;
-  uint8_t flags;
-  // The value's range, scaled: every range fits these (-8000 .. 60000), and
-  // 14 bytes a row, not 20, is 57 words of the dsPIC's flash.
+  // One byte for the three (a sign, 0..2 decimals, SettingFlags): 12 bytes
+  // a row, not 14, is 24 words of the dsPIC's flash.
+  uint8_t is_signed : 1;
+  uint8_t flags : 5;
+  uint8_t decimals : 2;  // the top bits: read with one shift
+  // The value's range, scaled: every range fits these (-8000 .. 60000),
+  // 4 bytes a row, not 8.
   int16_t lo;
   uint16_t hi;
 };
