@@ -124,7 +124,7 @@ COMPASS_NOINLINE bool set_calibration(const SettingRow& row, const Sentence& in,
       return false;
     }
     if (k < 2) {
-      offsets_fit = offsets_fit && x >= -32768 && x <= 32767;
+      offsets_fit = offsets_fit && static_cast<int16_t>(x) == x;  // -32768..32767
       (k == 0 ? cal.offset1 : cal.offset2) = static_cast<int16_t>(x);
     } else {
       (k == 2 ? cal.g11_q16 : (k == 3 ? cal.g21_q16 : cal.g22_q16)) = x;
@@ -148,7 +148,7 @@ COMPASS_NOINLINE bool set_calibration(const SettingRow& row, const Sentence& in,
 enum class SetOutcome : uint8_t { kRefused, kSet, kCalData };
 COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, const Sentence& in, uint8_t first,
                                       CommandContext& c, Settings& copy, nmea::SentenceBuilder& r) {
-  const Field value = in.field(first);
+  const Field value = in.field(static_cast<uint8_t>(first & (nmea::kMaxFields - 1u)));  // first: 3 or 4
   const uint8_t values = static_cast<uint8_t>(in.count - first);
   const uint8_t wanted = row.kind == ValueKind::kCalData ? 5 : 1;
   // FIELDS
@@ -161,35 +161,22 @@ COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, cons
     return SetOutcome::kRefused;
   }
   // VALUE
-  for (uint8_t k = first; k < in.count; ++k) {
-    if (in.empty(k)) {
+  for (uint8_t k = first; k < in.count; ++k) {  // count: kMaxFields at most
+    if (in.length[k] == 0) {
       error_reply(r, word::kValue, word::kEmpty);
       return SetOutcome::kRefused;
     }
   }
-  // A number, at the row's decimals, within its range (BAUD's is its own).
+  // A number, at the row's decimals; MODE's and ALERTS' word as its index
+  // among the row's words (none of them: one past, out of the row's range).
   int32_t v = 0;
-  const bool number = parse_fixed(value, row.decimals, v);
-  const bool in_range = row.kind == ValueKind::kBaud ? (v == 4800 || v == 38400) : (v >= row.lo && v <= row.hi);
+  bool number = parse_fixed(value, row.decimals, v);
   switch (row.kind) {
-    case ValueKind::kMode: {
-      const uint8_t mode = value.among(word::kRaw, 3);  // RAW, PAPER, VECTOR
-      if (mode == 3) {
-        error_reply(r, row.name, word::kRange);
-        return SetOutcome::kRefused;
-      }
-      copy.mode = static_cast<HeadingMode>(mode);
-      return SetOutcome::kSet;
-    }
-    case ValueKind::kAlerts: {
-      const uint8_t language = value.among(word::kAlr, 2);  // ALR, BAM
-      if (language == 2) {
-        error_reply(r, row.name, word::kRange);
-        return SetOutcome::kRefused;
-      }
-      copy.alerts = static_cast<AlertLanguage>(language);
-      return SetOutcome::kSet;
-    }
+    case ValueKind::kMode:    // RAW, PAPER, VECTOR: 0..2
+    case ValueKind::kAlerts:  // ALR, BAM: 0..1
+      v = value.among(row.kind == ValueKind::kMode ? word::kRaw : word::kAlr, static_cast<uint8_t>(row.hi + 1u));
+      number = true;
+      break;
     case ValueKind::kVariation:
       if (value.is(word::kNone)) {
         copy.manual_variation_set = false;
@@ -212,22 +199,25 @@ COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, cons
     error_reply(r, word::kValue, word::kRange);  // a value that does not parse
     return SetOutcome::kRefused;
   }
-  if (!in_range) {
+  // Within the row's range; BAUD's (4800..38400) only at its ends: there
+  // v fits 16 bits, so its low half is v.
+  if (v < row.lo || v > row.hi ||
+      (row.kind == ValueKind::kBaud && static_cast<uint16_t>(v) != row.hi &&
+       static_cast<uint16_t>(v) != static_cast<uint16_t>(row.lo))) {
     error_reply(r, row.name, word::kRange);
     return SetOutcome::kRefused;
   }
   switch (row.kind) {
-    case ValueKind::kVariation:
-      copy.manual_variation_set = true;
-      copy.manual_variation_tenths = static_cast<int16_t>(v);
-      break;
     case ValueKind::kBaud:
       copy.baud = static_cast<uint32_t>(v);
       break;
     case ValueKind::kSpeed:
       c.speed.by_hand(static_cast<uint16_t>(v));
       break;
-    default:
+    case ValueKind::kVariation:
+      copy.manual_variation_set = true;  // and the value's field:
+      // fall through
+    default:  // an integer, MODE's or ALERTS' byte
       write_field(copy, row, which, v);
       break;
   }
@@ -477,12 +467,13 @@ const char* trap_name(port::ResetCause c) { return word::word_after(word::kPor, 
 CommandAction handle_line(const char* line, uint8_t length, CommandContext& c,
                           nmea::SentenceBuilder& reply) {
   reply.clear();  // no reply unless one is built
-  // Ours when it starts $PKMZC: only ours are answered, the rest read or ignored.
-  const bool ours = length >= 6 && line[0] == '$' && line[1] == 'P' && line[2] == 'K' &&
-                    line[3] == 'M' && line[4] == 'Z' && line[5] == 'C';
   Sentence in;
   const nmea::Framing framing = nmea::split(line, length, in);
   if (framing == nmea::Framing::kNotASentence) return CommandAction::kNone;
+  // Ours when it starts $PKMZC (split saw 6 characters or more): only ours
+  // are answered, the rest read or ignored.
+  bool ours = in.line[0] == '$';
+  for (uint8_t i = 0; i < 5; ++i) ours = ours && in.line[1 + i] == word::kPkmzc[i];
   if (framing != nmea::Framing::kOk) {
     if (ours) {
       error_reply(reply, word::kChecksum,
