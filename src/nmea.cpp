@@ -81,10 +81,13 @@ void SentenceBuilder::text_field(const char* text) { append_text(',', text); }
 
 void SentenceBuilder::append_text(char separator, const char* text) {
   put(separator);
+  // The reserved characters besides '~' (0x7E, with what lies above it,
+  // and what lies below 0x20: out of the printable range).
+  static const char kReserved[] = "$*,!\\^";
   for (const char* p = text; *p != '\0'; ++p) {
     const char c = *p;
-    const bool reserved = c == '$' || c == '*' || c == ',' || c == '!' || c == '\\' || c == '^' ||
-                          c == '~' || c < 0x20 || c > 0x7E;
+    bool reserved = c < 0x20 || c >= 0x7E;
+    for (const char* q = kReserved; !reserved && *q != '\0'; ++q) reserved = c == *q;
     put(reserved ? ' ' : c);
   }
 }
