@@ -230,6 +230,8 @@ COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, cons
 // after an error reply.
 bool find(const Sentence& in, const SettingRow*& row, uint8_t& which, uint8_t& next,
           nmea::SentenceBuilder& r) {
+  which = 0;  // set first: the callers need not
+  next = 3;
   if (in.empty(2)) {
     error_reply(r, word::kName, word::kMissing);
     return false;
@@ -239,8 +241,6 @@ bool find(const Sentence& in, const SettingRow*& row, uint8_t& which, uint8_t& n
     error_reply(r, word::kName, word::kUnknown);
     return false;
   }
-  which = 0;
-  next = 3;
   if (row->selector == Selector::kNone) return true;
   if (in.count < 4) {
     error_reply(r, word::kWhich, word::kMissing);
@@ -273,7 +273,7 @@ void get_reply(const SettingRow& row, uint8_t which, uint8_t index_digits, const
 
 COMPASS_NOINLINE CommandAction handle_get(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
   const SettingRow* row = nullptr;
-  uint8_t which = 0, next = 3;
+  uint8_t which, next = 3;  // which: find's; next: GET,ALL's too
   const bool all = in.is(2, word::kAll);
   if (!all && !find(in, row, which, next, r)) return CommandAction::kNone;
   if (in.count > next || in.too_many) {
@@ -303,7 +303,7 @@ bool allowed(CommandContext& c, const char* what, bool refused_while_calibrating
 
 COMPASS_NOINLINE CommandAction handle_set(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
   const SettingRow* row = nullptr;
-  uint8_t which = 0, next = 0;
+  uint8_t which, next;  // find's
   if (!find(in, row, which, next, r)) return CommandAction::kNone;
   if (row->flags & kGetOnly) {
     error_reply(r, row->name, word::kReadOnly);
@@ -483,7 +483,9 @@ CommandAction handle_line(const char* line, uint8_t length, CommandContext& c,
     }
     return CommandAction::kNone;
   }
-  if (!ours || !in.is(0, word::kPkmzc)) {
+  // Field 0 starts at line[1], whose 5 characters `ours` matched: it is
+  // PKMZC when it has 5 characters.
+  if (!ours || in.length[0] != 5) {
     read_ship_sentence(in, c.line_start_ms, c.variation, c.speed, c.utc, c.ship);
     return c.ship.fix || c.ship.acknowledged != 0 || c.ship.alert_command != 0 ? CommandAction::kShipSentence
                                                   : CommandAction::kNone;
