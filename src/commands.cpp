@@ -96,12 +96,14 @@ void get_value(const SettingRow& row, uint8_t which, const CommandContext& c, bo
       r.text_field(kFirmwareVersion);
       r.digits_field(kSettingsLayoutVersion, 1);
       return;
-    case ValueKind::kAlarms:
+    case ValueKind::kAlarms: {
       if (c.active_alarms == 0) r.text_field(word::kNone);
-      for (uint8_t i = 0; i < kAlarmCount; ++i) {
-        if (c.active_alarms & (1u << i)) r.digits_field(alarm_number(static_cast<Alarm>(i)), 3);
+      uint8_t active = c.active_alarms;  // bit 0: Alarm i's, shifted down as i goes up
+      for (uint8_t i = 0; i < kAlarmCount; ++i, active = static_cast<uint8_t>(active >> 1)) {
+        if (active & 1u) r.digits_field(alarm_number(static_cast<Alarm>(i)), 3);
       }
       return;
+    }
     case ValueKind::kAccuracy:
       // The largest error's figure, then the fast part's: k_max = 1 makes
       // them one (docs/accuracy.md §4). Null while there is no estimate.
