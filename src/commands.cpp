@@ -40,6 +40,9 @@ const char* settings_reason(SettingsError e) {
   return e == SettingsError::kBandwidth ? word::kBandwidth : (e == SettingsError::kSlots ? word::kSlots : word::kRange);
 }
 
+// A command answered OK restarts the window: out of line, for its two callers.
+COMPASS_NOINLINE void restart_window(CommandContext& c) { c.protection.restart(c.now_ms); }
+
 // ---- GET
 
 // `stored`: VAR as the settings hold it (GET,ALL), not the value in use.
@@ -334,7 +337,7 @@ COMPASS_NOINLINE CommandAction handle_set(const Sentence& in, CommandContext& c,
     for (uint8_t k = 0; k < span.size; ++k) bytes[k] = kept[k];
     return CommandAction::kNone;
   }
-  c.protection.restart(c.now_ms);
+  restart_window(c);
   ok_reply(r, row->name);
   return (row->flags & kRuntime) ? CommandAction::kNone : CommandAction::kSettingsChanged;
 }
@@ -401,7 +404,7 @@ COMPASS_NOINLINE CommandAction handle_protected(const Sentence& in, uint8_t comm
     error_reply(r, word::kFields, word::kTooMany);
     return CommandAction::kNone;
   }
-  c.protection.restart(c.now_ms);
+  restart_window(c);
   return action;
 }
 
@@ -422,22 +425,28 @@ void error_reply(nmea::SentenceBuilder& r, const char* field, const char* reason
   r.finish();
 }
 
-void calibration_reply(nmea::SentenceBuilder& r, CalibrationVerdict verdict, uint8_t sectors,
-                       bool residual_known, uint16_t residual_permille) {
+namespace {
+
+// $PKMZR,CAL,<what>,<sectors>: both calibration replies' start.
+COMPASS_NOINLINE void calibration_reply_start(nmea::SentenceBuilder& r, const char* what, uint8_t sectors) {
   reply_start(r);
   r.text_field(word::kCal);
-  r.text_field(verdict_name(verdict));
+  r.text_field(what);
   r.fixed_field(sectors, 0);
+}
+
+}  // namespace
+
+void calibration_reply(nmea::SentenceBuilder& r, CalibrationVerdict verdict, uint8_t sectors,
+                       bool residual_known, uint16_t residual_permille) {
+  calibration_reply_start(r, verdict_name(verdict), sectors);
   r.fixed_or_null_field(residual_known, residual_permille, 0);
   r.finish();
 }
 
 void calibration_progress_reply(nmea::SentenceBuilder& r, uint8_t sectors, int32_t rate_tenths_per_s,
                                 const char* hint) {
-  reply_start(r);
-  r.text_field(word::kCal);
-  r.text_field(word::kProgress);
-  r.fixed_field(sectors, 0);
+  calibration_reply_start(r, word::kProgress, sectors);
   r.fixed_field(rate_tenths_per_s, 1);
   r.text_field(hint);
   r.finish();
