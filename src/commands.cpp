@@ -40,6 +40,9 @@ const char* settings_reason(SettingsError e) {
   return e == SettingsError::kBandwidth ? word::kBandwidth : (e == SettingsError::kSlots ? word::kSlots : word::kRange);
 }
 
+// A command answered OK restarts the window: out of line, for its two callers.
+COMPASS_NOINLINE void restart_window(CommandContext& c) { c.protection.restart(c.now_ms); }
+
 // ---- GET
 
 // `stored`: VAR as the settings hold it (GET,ALL), not the value in use.
@@ -96,12 +99,14 @@ void get_value(const SettingRow& row, uint8_t which, const CommandContext& c, bo
       r.text_field(kFirmwareVersion);
       r.digits_field(kSettingsLayoutVersion, 1);
       return;
-    case ValueKind::kAlarms:
+    case ValueKind::kAlarms: {
       if (c.active_alarms == 0) r.text_field(word::kNone);
-      for (uint8_t i = 0; i < kAlarmCount; ++i) {
-        if (c.active_alarms & (1u << i)) r.digits_field(alarm_number(static_cast<Alarm>(i)), 3);
+      uint8_t active = c.active_alarms;  // bit 0: Alarm i's, shifted down as i goes up
+      for (uint8_t i = 0; i < kAlarmCount; ++i, active = static_cast<uint8_t>(active >> 1)) {
+        if (active & 1u) r.digits_field(alarm_number(static_cast<Alarm>(i)), 3);
       }
       return;
+    }
     case ValueKind::kAccuracy:
       // The largest error's figure, then the fast part's: k_max = 1 makes
       // them one (docs/accuracy.md §4). Null while there is no estimate.
@@ -124,7 +129,7 @@ COMPASS_NOINLINE bool set_calibration(const SettingRow& row, const Sentence& in,
       return false;
     }
     if (k < 2) {
-      offsets_fit = offsets_fit && x >= -32768 && x <= 32767;
+      offsets_fit = offsets_fit && static_cast<int16_t>(x) == x;  // -32768..32767
       (k == 0 ? cal.offset1 : cal.offset2) = static_cast<int16_t>(x);
     } else {
       (k == 2 ? cal.g11_q16 : (k == 3 ? cal.g21_q16 : cal.g22_q16)) = x;
@@ -148,7 +153,7 @@ COMPASS_NOINLINE bool set_calibration(const SettingRow& row, const Sentence& in,
 enum class SetOutcome : uint8_t { kRefused, kSet, kCalData };
 COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, const Sentence& in, uint8_t first,
                                       CommandContext& c, Settings& copy, nmea::SentenceBuilder& r) {
-  const Field value = in.field(first);
+  const Field value = in.field(static_cast<uint8_t>(first & (nmea::kMaxFields - 1u)));  // first: 3 or 4
   const uint8_t values = static_cast<uint8_t>(in.count - first);
   const uint8_t wanted = row.kind == ValueKind::kCalData ? 5 : 1;
   // FIELDS
@@ -161,35 +166,22 @@ COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, cons
     return SetOutcome::kRefused;
   }
   // VALUE
-  for (uint8_t k = first; k < in.count; ++k) {
-    if (in.empty(k)) {
+  for (uint8_t k = first; k < in.count; ++k) {  // count: kMaxFields at most
+    if (in.length[k] == 0) {
       error_reply(r, word::kValue, word::kEmpty);
       return SetOutcome::kRefused;
     }
   }
-  // A number, at the row's decimals, within its range (BAUD's is its own).
+  // A number, at the row's decimals; MODE's and ALERTS' word as its index
+  // among the row's words (none of them: one past, out of the row's range).
   int32_t v = 0;
-  const bool number = parse_fixed(value, row.decimals, v);
-  const bool in_range = row.kind == ValueKind::kBaud ? (v == 4800 || v == 38400) : (v >= row.lo && v <= row.hi);
+  bool number = parse_fixed(value, row.decimals, v);
   switch (row.kind) {
-    case ValueKind::kMode: {
-      const uint8_t mode = value.among(word::kRaw, 3);  // RAW, PAPER, VECTOR
-      if (mode == 3) {
-        error_reply(r, row.name, word::kRange);
-        return SetOutcome::kRefused;
-      }
-      copy.mode = static_cast<HeadingMode>(mode);
-      return SetOutcome::kSet;
-    }
-    case ValueKind::kAlerts: {
-      const uint8_t language = value.among(word::kAlr, 2);  // ALR, BAM
-      if (language == 2) {
-        error_reply(r, row.name, word::kRange);
-        return SetOutcome::kRefused;
-      }
-      copy.alerts = static_cast<AlertLanguage>(language);
-      return SetOutcome::kSet;
-    }
+    case ValueKind::kMode:    // RAW, PAPER, VECTOR: 0..2
+    case ValueKind::kAlerts:  // ALR, BAM: 0..1
+      v = value.among(row.kind == ValueKind::kMode ? word::kRaw : word::kAlr, static_cast<uint8_t>(row.hi + 1u));
+      number = true;
+      break;
     case ValueKind::kVariation:
       if (value.is(word::kNone)) {
         copy.manual_variation_set = false;
@@ -212,22 +204,25 @@ COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, cons
     error_reply(r, word::kValue, word::kRange);  // a value that does not parse
     return SetOutcome::kRefused;
   }
-  if (!in_range) {
+  // Within the row's range; BAUD's (4800..38400) only at its ends: there
+  // v fits 16 bits, so its low half is v.
+  if (v < row.lo || v > row.hi ||
+      (row.kind == ValueKind::kBaud && static_cast<uint16_t>(v) != row.hi &&
+       static_cast<uint16_t>(v) != static_cast<uint16_t>(row.lo))) {
     error_reply(r, row.name, word::kRange);
     return SetOutcome::kRefused;
   }
   switch (row.kind) {
-    case ValueKind::kVariation:
-      copy.manual_variation_set = true;
-      copy.manual_variation_tenths = static_cast<int16_t>(v);
-      break;
     case ValueKind::kBaud:
       copy.baud = static_cast<uint32_t>(v);
       break;
     case ValueKind::kSpeed:
       c.speed.by_hand(static_cast<uint16_t>(v));
       break;
-    default:
+    case ValueKind::kVariation:
+      copy.manual_variation_set = true;  // and the value's field:
+      // fall through
+    default:  // an integer, MODE's or ALERTS' byte
       write_field(copy, row, which, v);
       break;
   }
@@ -240,6 +235,8 @@ COMPASS_NOINLINE SetOutcome set_value(const SettingRow& row, uint8_t which, cons
 // after an error reply.
 bool find(const Sentence& in, const SettingRow*& row, uint8_t& which, uint8_t& next,
           nmea::SentenceBuilder& r) {
+  which = 0;  // set first: the callers need not
+  next = 3;
   if (in.empty(2)) {
     error_reply(r, word::kName, word::kMissing);
     return false;
@@ -249,8 +246,6 @@ bool find(const Sentence& in, const SettingRow*& row, uint8_t& which, uint8_t& n
     error_reply(r, word::kName, word::kUnknown);
     return false;
   }
-  which = 0;
-  next = 3;
   if (row->selector == Selector::kNone) return true;
   if (in.count < 4) {
     error_reply(r, word::kWhich, word::kMissing);
@@ -283,7 +278,7 @@ void get_reply(const SettingRow& row, uint8_t which, uint8_t index_digits, const
 
 COMPASS_NOINLINE CommandAction handle_get(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
   const SettingRow* row = nullptr;
-  uint8_t which = 0, next = 3;
+  uint8_t which, next = 3;  // which: find's; next: GET,ALL's too
   const bool all = in.is(2, word::kAll);
   if (!all && !find(in, row, which, next, r)) return CommandAction::kNone;
   if (in.count > next || in.too_many) {
@@ -313,7 +308,7 @@ bool allowed(CommandContext& c, const char* what, bool refused_while_calibrating
 
 COMPASS_NOINLINE CommandAction handle_set(const Sentence& in, CommandContext& c, nmea::SentenceBuilder& r) {
   const SettingRow* row = nullptr;
-  uint8_t which = 0, next = 0;
+  uint8_t which, next;  // find's
   if (!find(in, row, which, next, r)) return CommandAction::kNone;
   if (row->flags & kGetOnly) {
     error_reply(r, row->name, word::kReadOnly);
@@ -342,7 +337,7 @@ COMPASS_NOINLINE CommandAction handle_set(const Sentence& in, CommandContext& c,
     for (uint8_t k = 0; k < span.size; ++k) bytes[k] = kept[k];
     return CommandAction::kNone;
   }
-  c.protection.restart(c.now_ms);
+  restart_window(c);
   ok_reply(r, row->name);
   return (row->flags & kRuntime) ? CommandAction::kNone : CommandAction::kSettingsChanged;
 }
@@ -409,7 +404,7 @@ COMPASS_NOINLINE CommandAction handle_protected(const Sentence& in, uint8_t comm
     error_reply(r, word::kFields, word::kTooMany);
     return CommandAction::kNone;
   }
-  c.protection.restart(c.now_ms);
+  restart_window(c);
   return action;
 }
 
@@ -430,22 +425,28 @@ void error_reply(nmea::SentenceBuilder& r, const char* field, const char* reason
   r.finish();
 }
 
-void calibration_reply(nmea::SentenceBuilder& r, CalibrationVerdict verdict, uint8_t sectors,
-                       bool residual_known, uint16_t residual_permille) {
+namespace {
+
+// $PKMZR,CAL,<what>,<sectors>: both calibration replies' start.
+COMPASS_NOINLINE void calibration_reply_start(nmea::SentenceBuilder& r, const char* what, uint8_t sectors) {
   reply_start(r);
   r.text_field(word::kCal);
-  r.text_field(verdict_name(verdict));
+  r.text_field(what);
   r.fixed_field(sectors, 0);
+}
+
+}  // namespace
+
+void calibration_reply(nmea::SentenceBuilder& r, CalibrationVerdict verdict, uint8_t sectors,
+                       bool residual_known, uint16_t residual_permille) {
+  calibration_reply_start(r, verdict_name(verdict), sectors);
   r.fixed_or_null_field(residual_known, residual_permille, 0);
   r.finish();
 }
 
 void calibration_progress_reply(nmea::SentenceBuilder& r, uint8_t sectors, int32_t rate_tenths_per_s,
                                 const char* hint) {
-  reply_start(r);
-  r.text_field(word::kCal);
-  r.text_field(word::kProgress);
-  r.fixed_field(sectors, 0);
+  calibration_reply_start(r, word::kProgress, sectors);
   r.fixed_field(rate_tenths_per_s, 1);
   r.text_field(hint);
   r.finish();
@@ -477,12 +478,13 @@ const char* trap_name(port::ResetCause c) { return word::word_after(word::kPor, 
 CommandAction handle_line(const char* line, uint8_t length, CommandContext& c,
                           nmea::SentenceBuilder& reply) {
   reply.clear();  // no reply unless one is built
-  // Ours when it starts $PKMZC: only ours are answered, the rest read or ignored.
-  const bool ours = length >= 6 && line[0] == '$' && line[1] == 'P' && line[2] == 'K' &&
-                    line[3] == 'M' && line[4] == 'Z' && line[5] == 'C';
   Sentence in;
   const nmea::Framing framing = nmea::split(line, length, in);
   if (framing == nmea::Framing::kNotASentence) return CommandAction::kNone;
+  // Ours when it starts $PKMZC (split saw 6 characters or more): only ours
+  // are answered, the rest read or ignored.
+  bool ours = in.line[0] == '$';
+  for (uint8_t i = 0; i < 5; ++i) ours = ours && in.line[1 + i] == word::kPkmzc[i];
   if (framing != nmea::Framing::kOk) {
     if (ours) {
       error_reply(reply, word::kChecksum,
@@ -492,7 +494,9 @@ CommandAction handle_line(const char* line, uint8_t length, CommandContext& c,
     }
     return CommandAction::kNone;
   }
-  if (!ours || !in.is(0, word::kPkmzc)) {
+  // Field 0 starts at line[1], whose 5 characters `ours` matched: it is
+  // PKMZC when it has 5 characters.
+  if (!ours || in.length[0] != 5) {
     read_ship_sentence(in, c.line_start_ms, c.variation, c.speed, c.utc, c.ship);
     return c.ship.fix || c.ship.acknowledged != 0 || c.ship.alert_command != 0 ? CommandAction::kShipSentence
                                                   : CommandAction::kNone;

@@ -56,12 +56,12 @@ namespace word {
   X(kLocked, "LOCKED") X(kCalibrating, "CALIBRATING") X(kReadOnly, "READONLY")                          \
   X(kImplausible, "IMPLAUSIBLE") X(kBandwidth, "BANDWIDTH") X(kSlots, "SLOTS")                          \
   X(kNotStarted, "NOTSTARTED") X(kStorage, "STORAGE")                                                   \
-  /* The settings' names (the table's order; CAL's is the command's). */                                \
+  /* The settings' names (the table's order; CAL's is the command's, ACCURACY a tail). */      \
   X(kMode, "MODE") X(kPotRef, "POTREF") X(kPotGain, "POTGAIN") X(kFilter, "FILTER")                     \
   X(kDip, "DIP") X(kDev, "DEV") X(kAlign, "ALIGN") X(kVar, "VAR") X(kRmcLapse, "RMCLAPSE")              \
   X(kSent, "SENT") X(kBaud, "BAUD") X(kArm, "ARM") X(kPend, "PEND") X(kSpeed, "SPEED")                  \
   X(kSpeedLapse, "SPEEDLAPSE") X(kRotDamp, "ROTDAMP") X(kCalData, "CALDATA") X(kReset, "RESET")         \
-  X(kVersion, "VERSION") X(kAlarms, "ALARMS") X(kAccuracy, "ACCURACY") X(kAlerts, "ALERTS")          \
+  X(kVersion, "VERSION") X(kAlarms, "ALARMS") X(kAlerts, "ALERTS")                                   \
   X(kHbt, "HBT")
 
 enum class Id : uint8_t {
@@ -117,6 +117,7 @@ constexpr const char* tail(Id id, const char* text) {
 }
 constexpr const char* kCalibrated = tail(Id::kNotCalibrated, "CALIBRATED");
 constexpr const char* kTrap = tail(Id::kResetTrap, "TRAP");
+constexpr const char* kAccuracy = tail(Id::kHdgAccuracy, "ACCURACY");  // the setting's name
 
 // The word `n` after `w` in the table (w itself for 0): the n-th of a run.
 const char* word_after(const char* w, uint8_t n);
