@@ -6,4 +6,4 @@
 # is not what they give, and Budget.StackReserve links the image with it
 # in the part's 2 KB (tools/bench/dspic_flash_xc16.py --check-stack-reserve).
 set(DSPIC_STACK_MARGIN 80)
-set(DSPIC_STACK_RESERVE 526)
+set(DSPIC_STACK_RESERVE 528)

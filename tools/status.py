@@ -81,8 +81,8 @@ def table(doc):
         ("The dsPIC30F4012 image, XC16's code, executed",
          "✓ on an instruction model of the part (tools/dspic-run, the register model as its board): from the reset "
          "vector, its UART byte for byte compass-replay's on the paper's Fig. 6, the vector seaway with ARM, PEND and "
-         "SPEED (Free and PRO), RAW and commands at 38400, a GNSS swing and a blank unit's commissioning, and up to "
-         "where the part's own timing shows on a swing with SAVE and REBOOT; its traps and watchdog reset as named "
+         "SPEED (Free and PRO), RAW and commands at 38400, a GNSS swing, a blank unit's commissioning (Free and PRO) "
+         "and a swing with SAVE and REBOOT (Free and PRO); its traps and watchdog reset as named "
          "(`ctest -L xc16 -R DspicRun`); ✗ XC16's code generator via llvm-cbe and the project's runtime helpers, not "
          "XC-DSC's build; not on a part"),
         ("Flash: does the image fit?",

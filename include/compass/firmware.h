@@ -76,6 +76,8 @@ struct FirmwareState {
   bool reply_waiting_ = false;  // a received line waits for the transmitter's room
   uint8_t reply_wait_cycles_ = 0;  // ... for this many cycles
   bool reboot_pending_ = false;
+  uint8_t reboot_slots_ = 0;  // REBOOT's: the slots still to pass before its reset
+  uint8_t save_words_left_ = 0;  // a save's words still allowed before the next cycle
   bool announce_reset_ = false;
   bool started_ = false;
   // GET,ALL's next line (commands.h all_reply) plus one; 0, none: zero,
@@ -136,6 +138,19 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     if (!port::time_reached(now, next_cycle_ms_)) {
       background(now);
       return;
+    }
+    // REBOOT resets on a slot of the grid, kRebootQuietMs of slots after its
+    // answer, the line idle: at the same instant of the world however long
+    // the part's cycles take. (Were it when the line fell idle, 3 ms later
+    // on the part than in the host's model, whose instructions take no
+    // time, the clock's new grid would follow, and every pendulum sum.)
+    if (reboot_pending_) {
+      if (reboot_slots_ != 0) {
+        --reboot_slots_;
+      } else if (Board::Serial::idle()) {
+        Board::reset();
+        return;
+      }
     }
     next_cycle_ms_ += settings_.control_period_ms;
     // After a stall longer than a period, resume the schedule from now
@@ -219,6 +234,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // builder are never on the stack together.
   void run_cycle(uint32_t now) {
     ++counters_.cycles;
+    save_words_left_ = kSaveWordsPerInterval;
     finish_stepped_ = false;
     last_cycle_ms_ = now;
     const ChainOutput& out = sense_and_compute(now);
@@ -305,6 +321,9 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       ++reply_wait_cycles_;
     }
     if (reply_wait_cycles_ > kHoldAfterCycles) outputs_.hold_slot();
+    // Quiet until REBOOT's reset (poll): the line drains, and no sentence is
+    // cut by it. The cycles still run, and feed the watchdog.
+    if (reboot_pending_) return;
     // The builder lives on the stack, only while the cycle runs.
     nmea::SentenceBuilder builder;
     if (announce_reset_) {
@@ -332,13 +351,17 @@ class Firmware : private FirmwareSettings, private FirmwareState {
         swing_write_step();  // after the step: the finish keeps the cycles' pace
       }
     } else if (store_.busy()) {
-      save_step();  // lines wait in the receive ring until the save ends
+      // Lines wait in the receive ring until the save ends.
+      if (save_words_left_ != 0) {
+        --save_words_left_;
+        save_step();
+      }
     } else if (calibration_.write_waiting()) {
       swing_write_step();
     } else if (chain_.accuracy_due()) {
       accuracy_step(now);
     } else if (reboot_pending_) {
-      if (Board::Serial::idle()) Board::reset();  // the reply has gone
+      // Lines wait: the reset comes on its slot (poll).
     } else if (Board::Serial::tx_free() >= kReplyRoom) {
       // A line is read only when its longest reply will fit: it waits in
       // the receive ring rather than lose its answer. What it asks for is
@@ -370,6 +393,15 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   }
 
   static constexpr uint16_t kProgressEveryCycles = 250;  // 5 s at 20 ms
+  // A save's words (an erase and a write, 2 ms each, DS70135's TDEW) between
+  // two cycles: a fixed count, so that a save ends at the same cycle on
+  // every part, however fast. Three and the slowest cycle (PRO's 5.5 ms
+  // while calibrating, the instruction model) leave the interval 2.5 ms.
+  static constexpr uint8_t kSaveWordsPerInterval = 3;
+  // REBOOT's answer and what is queued before it drain first: the 128-byte
+  // transmit ring takes 267 ms at 4800 baud.
+  static constexpr uint16_t kRebootQuietMs = 300;
+  static_assert(kRebootQuietMs / kMinControlPeriodMs <= 0xFF, "REBOOT's slots in a byte");
   // A second at 50 Hz: a line that waits no longer than the usual
   // burst leaves the sentences' timing alone.
   static constexpr uint8_t kHoldAfterCycles = 50;
@@ -546,6 +578,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
         break;
       case CommandAction::kSave:
         Store::begin(store_, settings_);
+        save_words_left_ = 0;  // from the next cycle: every interval whole
         break;
       case CommandAction::kDefaults:
       case CommandAction::kDefaultsAll:
@@ -580,6 +613,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
       case CommandAction::kReboot:
         answer(word::kReboot);
         reboot_pending_ = true;
+        reboot_slots_ = static_cast<uint8_t>(kRebootQuietMs / settings_.control_period_ms);  // at most 60 (validate)
         break;
       default:
         break;

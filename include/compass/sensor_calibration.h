@@ -15,6 +15,9 @@ struct SensorCalibration {
   int32_t g21_q16;
   int32_t g22_q16;
   uint16_t field;  // horizontal field in calibrated counts; 0: never calibrated
+  // Where a host's 4-byte alignment would pad: the saved copy's layout, and
+  // so a save's count of words, is the same on the part, the AVR and the host.
+  uint16_t spare = 0;
 };
 
 constexpr int32_t kCalibratedField = 8192;

@@ -45,6 +45,7 @@ struct Settings {
   int16_t arm_dm[3];        // ARM X forward, Y starboard, Z height above the roll axis
   uint16_t pend_fn_chz;     // PEND FN, hundredths of a Hz; 0: the tilt sensor has no lag
   uint16_t pend_zeta_pct;   // PEND ZETA, hundredths
+  uint16_t spare;           // as SensorCalibration's: baud on a 4-byte boundary everywhere
   uint32_t baud;            // 4800 (IEC 61162-1) or 38400 (-2)
   // ---- Processing
   HeadingMode mode;
@@ -67,6 +68,9 @@ struct Settings {
   uint16_t rmc_lapse_s;             // an RMC's variation holds this long
   uint16_t speed_lapse_s;           // a received speed holds this long
 };
+// No padding on a 4-byte-aligned host either: one layout of the saved copy.
+static_assert(sizeof(SensorCalibration) % 4 == 0 && offsetof(Settings, baud) % 4 == 0 && sizeof(Settings) % 4 == 0,
+              "the settings' layout has no padding on any platform");
 
 // ALR is repeated this often while an alarm is active, and sent at once
 // when one changes; the bandwidth check counts four active alarms.

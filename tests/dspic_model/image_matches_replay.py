@@ -7,30 +7,16 @@
 Each case runs tools/dspic-run on the image that dspic_flash_xc16.py links
 (Free, and PRO where the case says) and compass-replay on the firmware
 compiled for the host, with the same stream, settings and receive line,
-and holds their UART output together:
-
-  exact    byte for byte;
-  timing   byte for byte (an ALR's time field within 0.01 s) up to where
-           the part's own execution time shows: the answer to a CAL,FINISH,
-           a SAVE or a REBOOT; then every answer ($PKMZR) the same and in
-           order, and as many of each sentence.
+and holds their UART output together, byte for byte.
 
 compass-replay's model charges a register access 8 cycles and an
 instruction nothing: its cycle computes in no time and queues its
 sentences at its slot; the part's computes for about 3.4 ms (54,000
-cycles) before it queues them. One case runs "timing" for that, and
-docs/dspic_model.md gives the evidence:
-seaway_swing_save_reboot. A SAVE writes a word (two 2 ms EEPROM
-operations) a pass, back to back between cycles: compass-replay fits 4
-or 5 in each 20 ms (80 words in 19 intervals), the part, its cycle
-taking 3.4 ms of each, mostly 4 (20 intervals), so SAVE's answer comes
-after the next HDG. REBOOT resets once the line is idle: the part's
-sentences go out about 3 ms later (a continuous stream from the cycle
-that queued its first), so the part resets about 2.5 ms later in the
-world (28,188.6 ms against 28,186.x), and the clock's new grid, hence
-every pendulum sum after it, is that much later. Neither can agree
-without changing compass-replay's own output (the count of words a
-20 ms interval holds, the instant of the reset).
+cycles) before it queues them. The firmware's output does not depend on
+that: a finish takes one step between two cycles, a save three words, and
+REBOOT resets on a slot of the grid once its answer has gone. Before the
+last two (docs/dspic_model.md), seaway_swing_save_reboot differed: SAVE's
+answer a sentence later, and after REBOOT every pendulum sum.
 
 --faults: the handlers' real faults on the Free image (dspic-run --fault):
 a misaligned access, the stack past SPLIM, a division by zero, Timer1
@@ -54,25 +40,24 @@ DATA = os.path.join(ROOT, "tests", "data")
 SKIP = 77
 CAL = "--mode vector --dip 53 --sensor-cal 120,-81,536973,-18667,488436"
 
-# name: (stream, arguments for both, levels, mode, --check-functions)
+# name: (stream, arguments for both, levels, --check-functions)
 CASES = {
-    "paper_fig6": ("paper_fig6_tilt_0_3", "--mode paper", ("free", "pro"), "exact", False),
+    "paper_fig6": ("paper_fig6_tilt_0_3", "--mode paper", ("free", "pro"), False),
     "vector_installed": ("vector_seaway_short", CAL + " --rx vector_seaway_installed.rx.csv", ("free", "pro"),
-                         "exact", True),
+                         True),
     "vector_installed_raw_38400": ("vector_seaway_short",
                                    CAL + " --baud 38400 --rx vector_seaway_installed_raw.rx.csv", ("free",),
-                                   "exact", False),
-    "gnss_swing": ("commissioning_kit", CAL + " --rx commissioning_kit_swing.rx.csv", ("free",), "exact", False),
-    "commissioning_blank": ("commissioning_blank", "--rx commissioning_blank.rx.csv", ("free",), "exact", False),
+                                   False),
+    "gnss_swing": ("commissioning_kit", CAL + " --rx commissioning_kit_swing.rx.csv", ("free",), False),
+    "commissioning_blank": ("commissioning_blank", "--rx commissioning_blank.rx.csv", ("free", "pro"), False),
     # A blank unit's GNSS swing, through the finish's deviation table
     # (the pass that made the next cycle 9.4 ms late and NOT CALIBRATED's
     # clearing 0.01 s later, before apply_deviation's CORDICs were halved).
-    "gnss_swing_blank": ("commissioning_kit", "--rx commissioning_kit_swing.rx.csv", ("free",), "exact", False),
-    # The seaway's swing, CAL,START and FINISH, SAVE, REBOOT: "timing", as
-    # the docstring says (SAVE's answer a sentence later, the grid after
-    # REBOOT 2.5 ms later).
+    "gnss_swing_blank": ("commissioning_kit", "--rx commissioning_kit_swing.rx.csv", ("free",), False),
+    # The seaway's swing, CAL,START and FINISH, SAVE, REBOOT (the save's
+    # words a fixed count a cycle, the reset on its slot: docstring).
     "seaway_swing_save_reboot": ("vector_seaway_short", "--mode vector --dip 53 --rx vector_seaway_swing.rx.csv",
-                                 ("free",), "timing", False),
+                                 ("free", "pro"), False),
 }
 
 FAULTS = {
@@ -96,44 +81,14 @@ def lines(text):
     return [l for l in text.replace("\r", "").split("\n") if l]
 
 
-def compare(mode, image, host):
-    """None when they agree as `mode` asks, else why not."""
-    if mode == "exact":
-        if image == host:
-            return None
-        a, b = lines(image), lines(host)
-        n = next((i for i in range(min(len(a), len(b))) if a[i] != b[i]), min(len(a), len(b)))
-        return (f"differ at line {n + 1}: image {a[n] if n < len(a) else '(ended)'!r}, "
-                f"compass-replay {b[n] if n < len(b) else '(ended)'!r}")
+def compare(image, host):
+    """None when they agree byte for byte, else where they part."""
+    if image == host:
+        return None
     a, b = lines(image), lines(host)
-    # timing: the same lines (ALR's time field within a hundredth of a
-    # second) up to the answer to a CAL,FINISH, a SAVE or a REBOOT; from
-    # there the answers the same and in order, and as many of each sentence.
-    cut = next((i for i, l in enumerate(b) if l.startswith(CUT)), len(b))
-    for n in range(min(cut, len(a))):
-        if a[n] != b[n] and not same_but_alr_time(a[n], b[n]):
-            return f"differ at line {n + 1}, before the first {CUT}: image {a[n]!r}, compass-replay {b[n]!r}"
-    answers = lambda ls: [l for l in ls if l.startswith("$PKMZR")]  # noqa: E731
-    if answers(a) != answers(b):
-        return f"the answers differ: image {answers(a)[-3:]}, compass-replay {answers(b)[-3:]}"
-    kinds = lambda ls: collections.Counter(l.split(",")[0] for l in ls)  # noqa: E731
-    if kinds(a) != kinds(b):
-        return f"sentences: image {dict(kinds(a))}, compass-replay {dict(kinds(b))}"
-    return None
-
-
-CUT = ("$PKMZR,CAL,OK", "$PKMZR,OK,SAVE", "$PKMZR,OK,REBOOT")
-
-
-def same_but_alr_time(x, y):
-    """Two ALRs the same but for their time, a hundredth of a second apart."""
-    if not (x.startswith("$HCALR,") and y.startswith("$HCALR,")):
-        return False
-    fx, fy = x.split("*")[0].split(","), y.split("*")[0].split(",")
-    try:
-        return fx[2:] == fy[2:] and abs(float(fx[1]) - float(fy[1])) <= 0.0100001
-    except ValueError:
-        return False
+    n = next((i for i in range(min(len(a), len(b))) if a[i] != b[i]), min(len(a), len(b)))
+    return (f"differ at line {n + 1}: image {a[n] if n < len(a) else '(ended)'!r}, "
+            f"compass-replay {b[n] if n < len(b) else '(ended)'!r}")
 
 
 def image_of(images, level):
@@ -151,7 +106,7 @@ def image_of(images, level):
 
 
 def run_case(args, name):
-    stream, arguments, levels, mode, check = CASES[name]
+    stream, arguments, levels, check = CASES[name]
     csv = os.path.join(DATA, f"{stream}.csv")
     host = subprocess.run([args.compass_replay, *words(arguments), csv], capture_output=True)
     failed = 0
@@ -164,11 +119,11 @@ def run_case(args, name):
         if r.returncode != 0:
             why = f"dspic-run exited {r.returncode}: {err.strip()[-1500:]}"
         else:
-            why = compare(mode, r.stdout.decode("latin-1"), host.stdout.decode("latin-1"))
+            why = compare(r.stdout.decode("latin-1"), host.stdout.decode("latin-1"))
         speed = re.search(r"\(([\d.]+)x the part's real time\), ([\d.]+) M by CPU time \(([\d.]+)x\)", err)
         ok = why is None
         failed += not ok
-        print(f"{'ok  ' if ok else 'FAIL'} {name} ({level}, {mode}): {len(r.stdout):,} bytes"
+        print(f"{'ok  ' if ok else 'FAIL'} {name} ({level}): {len(r.stdout):,} bytes"
               + (f", {speed.group(3)}x real time by CPU time" if speed else "") + (f": {why}" if why else ""))
     return failed
 

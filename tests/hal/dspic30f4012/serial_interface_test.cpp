@@ -7,6 +7,7 @@
 #include "nmea_check.h"
 #include <algorithm>
 
+#include "compass/persistence.h"
 #include "port_fixture.h"
 
 namespace {
@@ -70,6 +71,110 @@ TEST_F(SerialInterfaceTest, ASavedSettingSurvivesAPowerCycle) {
   EXPECT_EQ(host::target::settings().dip_cdeg, compass::kDefaultDipCdeg);
   ASSERT_TRUE(host::target::boot());
   EXPECT_EQ(host::target::settings().dip_cdeg, 6150);
+}
+
+// A save's words between two cycles are a fixed count, so that it ends at
+// the same cycle however long the part's cycles take. The host's model
+// runs a cycle in no time; here each pass that ran one is charged 0, the
+// Free image's 3.4 ms or PRO's slowest 5.5 ms (the instruction model's
+// figures, docs/dspic_model.md). The expectation, from the layout alone:
+// the copy's words, three a cycle, so the last of them ceil(words / 3) - 1
+// cycles after the first, and the first in the cycle after the line.
+TEST_F(SerialInterfaceTest, ASaveEndsAtTheSameCycleHoweverLongTheCyclesTake) {
+  const uint32_t words = compass::kSlotWords;
+  ASSERT_EQ(words, 80u);  // 76 bytes of settings and four words: the same on the part (settings.h)
+  std::vector<uint16_t> first_cycle, last_cycle;
+  for (const double cost_ms : {0.0, 3.4, 5.5}) {
+    SetUp();
+    line_free_ = 0;
+    type(with_checksum("PKMZC,UNLOCK"));
+    run_loop(500);
+    type(with_checksum("PKMZC,SAVE"));
+    const uint32_t ops_before = mcu().eeprom_operations();
+    uint16_t read_cycle = 0, first = 0, last = 0;
+    bool read = false;
+    uint32_t ops = ops_before, most_in_interval = 0, in_interval = 0;
+    const uint64_t end = mcu().now() + us(2e6);
+    while (mcu().now() < end) {
+      const uint16_t cycles = host::target::counters().cycles;
+      const bool line_in = mcu().now() > line_free_;
+      host::target::loop_once();
+      if (host::target::counters().cycles != cycles) {
+        in_interval = 0;
+        run_for(us(cost_ms * 1000));
+      } else if (line_in && !read) {
+        read = true;  // the first background pass after the line's last character reads it
+        read_cycle = cycles;
+      }
+      run_for(us(50));
+      const uint32_t now_ops = mcu().eeprom_operations();
+      if (now_ops != ops) {
+        if (ops == ops_before) first = host::target::counters().cycles;
+        last = host::target::counters().cycles;
+        in_interval += now_ops - ops;
+        most_in_interval = std::max(most_in_interval, in_interval);
+        ops = now_ops;
+      }
+    }
+    const auto replies = sentences("PKMZR");
+    ASSERT_EQ(replies.size(), 2u) << "cost " << cost_ms;
+    EXPECT_EQ(replies[1].fields, (std::vector<std::string>{"OK", "SAVE"}));
+    EXPECT_EQ(ops - ops_before, 2u * words) << "an erase and a write a word";
+    EXPECT_EQ(most_in_interval, 6u) << "three words between two cycles";
+    EXPECT_EQ(first, static_cast<uint16_t>(read_cycle + 1u)) << "the first word in the cycle after the line";
+    EXPECT_EQ(last - first, (words + 2u) / 3u - 1u);
+    std::printf("cycle cost %.1f ms: SAVE read in cycle %u, words in cycles %u..%u\n", cost_ms, read_cycle, first, last);
+    first_cycle.push_back(first);
+    last_cycle.push_back(last);
+  }
+  EXPECT_EQ(first_cycle[0], first_cycle[1]);
+  EXPECT_EQ(first_cycle[0], first_cycle[2]);
+  EXPECT_EQ(last_cycle[0], last_cycle[1]);
+  EXPECT_EQ(last_cycle[0], last_cycle[2]);
+}
+
+// REBOOT: its answer, then nothing until the reset, which comes on a slot
+// of the control cycle's grid 300 ms of slots later, with the line idle,
+// at the same slot whatever the cycles cost.
+TEST_F(SerialInterfaceTest, ARebootResetsOnASlotOnceItsAnswerHasGone) {
+  std::vector<uint32_t> slots;
+  for (const double cost_ms : {0.0, 3.4}) {
+    SetUp();
+    line_free_ = 0;
+    type(with_checksum("PKMZC,UNLOCK"));
+    run_loop(500);
+    type(with_checksum("PKMZC,REBOOT"));
+    const uint64_t end = mcu().now() + us(2e6);
+    while (mcu().now() < end && !mcu().reset_requested()) {
+      const uint16_t cycles = host::target::counters().cycles;
+      host::target::loop_once();
+      if (mcu().reset_requested()) break;
+      if (host::target::counters().cycles != cycles) run_for(us(cost_ms * 1000));
+      run_for(us(50));
+    }
+    ASSERT_TRUE(mcu().reset_requested()) << "cost " << cost_ms;
+    const uint32_t slot = host::target::next_cycle_ms();
+    EXPECT_EQ(host::target::now_ms(), slot) << "the reset on its slot";
+    EXPECT_EQ(slot % host::target::settings().control_period_ms, 0u);
+    EXPECT_TRUE(mcu().uart_idle());
+    EXPECT_EQ(host::target::serial_tx_pending(), 0u);
+    // The answer is the last sentence, and whole.
+    std::string w;
+    for (const auto& b : mcu().uart_wire()) w.push_back(static_cast<char>(b.value));
+    const std::string answer = with_checksum("PKMZR,OK,REBOOT");
+    const size_t at = w.rfind(answer);
+    ASSERT_NE(at, std::string::npos);
+    EXPECT_EQ(at + answer.size(), w.size()) << "no sentence after REBOOT's answer";
+    // 300 ms of slots after the slot ahead of the answer's '$'.
+    const uint64_t char_cycles = 10u * 16u * (dspic::uart_brg(4800) + 1u);
+    const double dollar_ms = double(mcu().uart_wire()[at].end_cycle - char_cycles) * 1000.0 / dspic::kFcy;
+    EXPECT_GE(slot - dollar_ms, 280.0);
+    EXPECT_LE(slot - dollar_ms, 320.0);
+    std::printf("cycle cost %.1f ms: REBOOT answered at %.1f ms, reset on the slot at %u ms\n", cost_ms, dollar_ms,
+                slot);
+    slots.push_back(slot);
+  }
+  EXPECT_EQ(slots[0], slots[1]);
 }
 
 TEST_F(SerialInterfaceTest, AFloodOfInputDoesNotStarveTheHeading) {
