@@ -3,6 +3,7 @@
 #include "compass/angle.h"
 #include "compass/fixed_point.h"
 #include "compass/trig.h"
+#include "compass/vector_heading.h"
 
 namespace compass {
 namespace {
@@ -120,7 +121,7 @@ void DeviationSwing::reduce_sector(const Lent& l, uint8_t k, const FixRecord& r)
   s.delta = static_cast<int16_t>(diff_cdeg(reference_cdeg, heading_cdeg));
   l.f->delta_sum += s.delta;
   const int16_t speed = static_cast<int16_t>(
-      isqrt64(static_cast<uint64_t>(mul_wide(wn, wn) + mul_wide(we, we))) / static_cast<uint32_t>(n));
+      static_cast<uint32_t>(field_magnitude(wn, we)) / static_cast<uint32_t>(n));  // its bits: the root's
   l.f->speed_sum += speed;
   l.f->speed_lo = speed < l.f->speed_lo ? speed : l.f->speed_lo;
   l.f->speed_hi = speed > l.f->speed_hi ? speed : l.f->speed_hi;
