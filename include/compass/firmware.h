@@ -76,7 +76,7 @@ struct FirmwareState {
   bool reply_waiting_ = false;  // a received line waits for the transmitter's room
   uint8_t reply_wait_cycles_ = 0;  // ... for this many cycles
   bool reboot_pending_ = false;
-  uint8_t reboot_slots_ = 0;  // REBOOT's: the slots still to pass before its reset
+  uint8_t reboot_slots_ = 0;  // REBOOT's: the slots passed since its answer
   uint8_t save_words_left_ = 0;  // a save's words still allowed before the next cycle
   bool announce_reset_ = false;
   bool started_ = false;
@@ -144,13 +144,10 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     // the part's cycles take. (Were it when the line fell idle, 3 ms later
     // on the part than in the host's model, whose instructions take no
     // time, the clock's new grid would follow, and every pendulum sum.)
-    if (reboot_pending_) {
-      if (reboot_slots_ != 0) {
-        --reboot_slots_;
-      } else if (Board::Serial::idle()) {
-        Board::reset();
-        return;
-      }
+    // A line still busy twice as long is not waited for.
+    if (reboot_pending_ && reboot_due()) {
+      Board::reset();
+      return;
     }
     next_cycle_ms_ += settings_.control_period_ms;
     // After a stall longer than a period, resume the schedule from now
@@ -384,6 +381,12 @@ class Firmware : private FirmwareSettings, private FirmwareState {
     outputs_.configure(settings_, line_baud_);
   }
 
+  // Out of line: poll's frame is on the deepest path (background's), this not.
+  COMPASS_NOINLINE bool reboot_due() {
+    const uint16_t waited_ms = static_cast<uint16_t>(reboot_slots_++ * settings_.control_period_ms);
+    return waited_ms >= kRebootQuietMs && (Board::Serial::idle() || waited_ms >= 2u * kRebootQuietMs);
+  }
+
   // A word of a swing's fix record to the EEPROM (deviation_fit.h).
   COMPASS_NOINLINE void swing_write_step() { (void)calibration_.write_back(Storage{}); }
 
@@ -401,7 +404,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
   // REBOOT's answer and what is queued before it drain first: the 128-byte
   // transmit ring takes 267 ms at 4800 baud.
   static constexpr uint16_t kRebootQuietMs = 300;
-  static_assert(kRebootQuietMs / kMinControlPeriodMs <= 0xFF, "REBOOT's slots in a byte");
+  static_assert(2u * kRebootQuietMs / kMinControlPeriodMs < 0xFF, "REBOOT's slots in a byte");
   // A second at 50 Hz: a line that waits no longer than the usual
   // burst leaves the sentences' timing alone.
   static constexpr uint8_t kHoldAfterCycles = 50;
@@ -612,8 +615,7 @@ class Firmware : private FirmwareSettings, private FirmwareState {
         break;
       case CommandAction::kReboot:
         answer(word::kReboot);
-        reboot_pending_ = true;
-        reboot_slots_ = static_cast<uint8_t>(kRebootQuietMs / settings_.control_period_ms);  // at most 60 (validate)
+        reboot_pending_ = true;  // reboot_slots_ is 0: one REBOOT a start is acted on
         break;
       default:
         break;

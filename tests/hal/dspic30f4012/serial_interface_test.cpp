@@ -177,6 +177,38 @@ TEST_F(SerialInterfaceTest, ARebootResetsOnASlotOnceItsAnswerHasGone) {
   EXPECT_EQ(slots[0], slots[1]);
 }
 
+// The wait for the line is bounded: a transmitter that does not drain
+// (here its baud generator slowed to 0.7 s a character once the answer is
+// queued) is not waited for past twice the quiet, 600 ms.
+TEST_F(SerialInterfaceTest, ARebootDoesNotWaitForeverForAStuckLine) {
+  type(with_checksum("PKMZC,UNLOCK"));
+  run_loop(500);
+  type(with_checksum("PKMZC,REBOOT"));
+  uint64_t answered = 0;
+  const uint64_t end = mcu().now() + us(3e6);
+  while (mcu().now() < end && !mcu().reset_requested()) {
+    const uint16_t queued = host::target::counters().sentences_queued;
+    const uint16_t cycles = host::target::counters().cycles;
+    host::target::loop_once();
+    if (mcu().reset_requested()) break;
+    // A sentence queued by a pass that ran no cycle, once the line is in
+    // (its CR ends it, 2 ms before the LF): REBOOT's answer.
+    if (answered == 0 && host::target::counters().sentences_queued != queued &&
+        host::target::counters().cycles == cycles && mcu().now() + us(5000) > line_free_) {
+      answered = mcu().now();
+      mcu().write(dspic::sfr::U1BRG, 0xFFFF);
+    }
+    run_for(us(50));
+  }
+  ASSERT_NE(answered, 0u);
+  ASSERT_TRUE(mcu().reset_requested());
+  EXPECT_FALSE(mcu().uart_idle()) << "reset with the line still busy";
+  const double waited_ms = elapsed_us(answered) / 1000;
+  EXPECT_GE(waited_ms, 600.0);
+  EXPECT_LE(waited_ms, 640.0);
+  std::printf("REBOOT with a stuck line: reset %.1f ms after its answer\n", waited_ms);
+}
+
 TEST_F(SerialInterfaceTest, AFloodOfInputDoesNotStarveTheHeading) {
   std::string junk;
   for (int i = 0; i < 900; ++i) junk += (i % 97 == 0) ? '\n' : static_cast<char>('A' + i % 26);
